@@ -1,0 +1,184 @@
+"""The closed-form equations of bridge-check, one function per equation.
+
+Unit contract (stated once, used everywhere in ``calc``): SI inside -- metres, kilograms,
+seconds, newtons; angular frequencies in rad/s, frequencies in Hz, speeds in m/s. Deflections
+are positive downward, so a train gives positive deflection and a positive DAF.
+
+Sources:
+- [AK2016] Afghani Khoraskani, Mofid, Eftekhar Azam, Ebrahimzadeh Hassanabadi, "A new simplified
+  formula in prediction of the resonance velocity for multiple masses traversing a thin beam",
+  Scientia Iranica A 23 (2016). Equation numbers below are that paper's.
+- [YYH1997] Yang, Yau & Hsu, "Vibration of simple beams due to trains moving at high speeds",
+  Engineering Structures 19(11), 1997 (resonance cancellation).
+- [MO] mean occupancy of the first mode (bridge-check REFERENCES, "Mean occupancy").
+
+Each function carries the LaTeX of its formula in ``.latex`` (symbol and right-hand side) and its
+reference in ``.ref``, so the note prints the same formula the code evaluates.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TypeVar
+
+G = 9.81
+"""Gravitational acceleration g [m/s^2], as used for W_stat and the axle loads."""
+
+F = TypeVar("F", bound=Callable[..., float])
+
+
+@dataclass(frozen=True)
+class Formula:
+    """LaTeX of one equation: ``symbol = expression`` and where it comes from."""
+
+    symbol: str
+    expression: str
+    ref: str
+
+
+def equation(symbol: str, expression: str, ref: str) -> Callable[[F], F]:
+    """Attach the formula's LaTeX and reference to an equation function."""
+
+    def deco(fn: F) -> F:
+        fn.latex = Formula(symbol, expression, ref)  # type: ignore[attr-defined]
+        return fn
+
+    return deco
+
+
+def _positive(name: str, value: float) -> None:
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+        raise ValueError(f"{name} must be a positive finite number, got {value!r}")
+
+
+@equation(r"\omega_n", r"\left(\frac{n\pi}{l}\right)^2\sqrt{\frac{EI}{\rho A}}", "[AK2016] §3")
+def omega_n(n: int, span: float, EI: float, rhoA: float) -> float:
+    """Natural circular frequency of mode n of a simply supported span, [AK2016] §3 (before Eq. 27).
+
+    n: mode number (>= 1); span: l [m]; EI: bending stiffness [N m^2]; rhoA: mass per length
+    [kg/m]. Returns omega_n [rad/s].
+    """
+    if not (isinstance(n, int) and n >= 1):
+        raise ValueError(f"mode number n must be an integer >= 1, got {n!r}")
+    for name, v in (("span", span), ("EI", EI), ("rhoA", rhoA)):
+        _positive(name, v)
+    return (n * math.pi / span) ** 2 * math.sqrt(EI / rhoA)
+
+
+@equation(r"f_n", r"\frac{\omega_n}{2\pi}", "definition")
+def f_n(omega: float) -> float:
+    """Natural frequency [Hz] from the circular frequency omega [rad/s]."""
+    _positive("omega", omega)
+    return omega / (2.0 * math.pi)
+
+
+@equation(r"v_{p,j}", r"\frac{l_m\,\omega_1}{2\pi j}", "[AK2016] Eq. (23)")
+def v_p(spacing: float, omega_1: float, j: int = 1) -> float:
+    """Resonance speed of a train of moving forces, [AK2016] Eq. (23).
+
+    spacing: l_m [m]; omega_1: fundamental circular frequency of the beam [rad/s]; j: harmonic
+    (1 = primary). Returns v_p,j [m/s].
+    """
+    _positive("spacing", spacing)
+    _positive("omega_1", omega_1)
+    if not (isinstance(j, int) and j >= 1):
+        raise ValueError(f"harmonic j must be an integer >= 1, got {j!r}")
+    return spacing * omega_1 / (2.0 * math.pi * j)
+
+
+@equation(r"\beta", r"\frac{M}{\rho A\, l}", "[AK2016] §3")
+def beta(axle_mass: float, rhoA: float, span: float) -> float:
+    """Mass ratio of one moving mass to the beam, [AK2016] §3 (beta = M/(rho A l)).
+
+    axle_mass: M [kg]; rhoA [kg/m]; span: l [m]. Returns beta [-].
+    """
+    for name, v in (("axle_mass", axle_mass), ("rhoA", rhoA), ("span", span)):
+        _positive(name, v)
+    return axle_mass / (rhoA * span)
+
+
+@equation(r"\alpha", r"\left(1 + k\beta\right)^{-1/2}", "[AK2016] Eq. (25)")
+def alpha(k: int, beta: float) -> float:
+    """Frequency modification factor of the loaded beam, [AK2016] Eq. (25).
+
+    k: number of masses on the span in the static position of maximum midspan deflection [-];
+    beta: mass ratio [-]. Returns alpha [-], 0 < alpha <= 1.
+    """
+    if not (isinstance(k, int) and k >= 0):
+        raise ValueError(f"k must be an integer >= 0, got {k!r}")
+    if not (math.isfinite(beta) and beta >= 0):
+        raise ValueError(f"beta must be a finite number >= 0, got {beta!r}")
+    return 1.0 / math.sqrt(1.0 + k * beta)
+
+
+@equation(r"v_{res,j}", r"\alpha\, v_{p,j}", "[AK2016] Eq. (26)")
+def v_res(alpha: float, v_p: float) -> float:
+    """Resonance speed of a train of moving masses, [AK2016] Eq. (26) (Eq. 27 for j = 1).
+
+    alpha: modification factor [-]; v_p: moving-force resonance speed [m/s]. Returns [m/s].
+    """
+    return alpha * v_p
+
+
+@equation(r"\bar{\alpha}", r"\left(1 + \beta\,\frac{l}{l_m}\right)^{-1/2}", "[MO]")
+def alpha_mean(beta: float, span: float, spacing: float) -> float:
+    """Modification factor with the mean number of masses on the span, [MO].
+
+    The first modal mass with masses at x_i is 1 + 2 beta sum sin^2(pi x_i / l); averaged over a
+    steady stream at spacing l_m it is 1 + beta l / l_m. beta [-]; span l [m]; spacing l_m [m].
+    Returns alpha-bar [-].
+    """
+    _positive("span", span)
+    _positive("spacing", spacing)
+    return 1.0 / math.sqrt(1.0 + beta * span / spacing)
+
+
+@equation(r"c_j", r"\left|\cos\left(\frac{\pi j\, l}{l_m}\right)\right|", "[YYH1997]")
+def cancellation(j: int, span: float, spacing: float) -> float:
+    """Cancellation factor of the j-th resonance of a train, [YYH1997].
+
+    A load leaving the span leaves mode-1 free vibration proportional to |cos(pi/(2K))|,
+    K = v/(2 f_1 l); at the j-th resonance this is |cos(pi j l / l_m)|. 0 means the resonance is
+    suppressed (l/l_m = (2i-1)/(2j), i >= 2). span l [m]; spacing l_m [m]. Returns [-] in [0, 1].
+    """
+    _positive("span", span)
+    _positive("spacing", spacing)
+    return abs(math.cos(math.pi * j * span / spacing))
+
+
+@equation(
+    r"A_j",
+    r"\frac{K_j}{\left|1-K_j^2\right|}\,c_j,\quad K_j=\frac{l_m}{2jl}",
+    "[YYH1997]",
+)
+def resonance_amplitude(j: int, span: float, spacing: float) -> float:
+    """Relative free-vibration amplitude left per load at the j-th resonance, [YYH1997].
+
+    Amplitude per load of mode 1 after it leaves the span: K/|1 - K^2| |cos(pi/(2K))| with
+    K = v/(2 f_1 l); at v = v_p,j, K_j = l_m/(2 j l). At K = 1 the expression has the finite limit
+    pi/4. Used only to rank harmonics (which one governs). Returns [-].
+    """
+    _positive("span", span)
+    _positive("spacing", spacing)
+    K = spacing / (2.0 * j * span)
+    if abs(1.0 - K) < 1e-9:
+        return math.pi / 4.0
+    return K / abs(1.0 - K * K) * abs(math.cos(math.pi / (2.0 * K)))
+
+
+@equation(r"W_{stat}", r"\frac{M g\, l^3}{48\, EI}", "[AK2016] §4")
+def W_stat(axle_mass: float, span: float, EI: float) -> float:
+    """Static midspan deflection under one mass at midspan, [AK2016] §4 (positive down).
+
+    axle_mass: M [kg]; span: l [m]; EI [N m^2]. Returns [m].
+    """
+    for name, v in (("axle_mass", axle_mass), ("span", span), ("EI", EI)):
+        _positive(name, v)
+    return axle_mass * G * span**3 / (48.0 * EI)
+
+
+def ms_to_kmh(v: float) -> float:
+    """Convert a speed from m/s to km/h (boundary conversion for display)."""
+    return v * 3.6

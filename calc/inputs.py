@@ -1,0 +1,162 @@
+"""Reading and validating the YAML input: one clear line for every bad input.
+
+The loader is PyYAML's safe loader with three additions: duplicate keys are rejected (PyYAML keeps
+the last one silently), anchors and aliases are rejected (no alias bombs; an input file has no use
+for them), and files above ``MAX_INPUT_BYTES`` are refused before parsing.
+"""
+
+from __future__ import annotations
+
+import difflib
+import hashlib
+import json
+from pathlib import Path
+from typing import Any
+
+import yaml
+from pydantic import BaseModel, ValidationError
+
+from calc.models import BridgeInput
+
+MAX_INPUT_BYTES = 256 * 1024
+"""Largest accepted input file [bytes]; a bridge input is a few hundred bytes."""
+
+
+class InputError(ValueError):
+    """A bad input; ``str(err)`` is one line naming the file, the field path and the problem."""
+
+
+class _StrictLoader(yaml.SafeLoader):
+    """Safe loader without aliases and without duplicate keys."""
+
+    def compose_node(self, parent: Any, index: Any) -> Any:  # type: ignore[override]
+        if self.check_event(yaml.AliasEvent):
+            event = self.peek_event()
+            raise yaml.constructor.ConstructorError(
+                None, None, "aliases (*name) are not allowed in an input file", event.start_mark
+            )
+        event = self.peek_event()
+        if getattr(event, "anchor", None) is not None:
+            raise yaml.constructor.ConstructorError(
+                None, None, "anchors (&name) are not allowed in an input file", event.start_mark
+            )
+        return super().compose_node(parent, index)
+
+    def construct_mapping(self, node: Any, deep: bool = False) -> dict[Any, Any]:
+        seen: set[Any] = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            try:
+                dup = key in seen
+            except TypeError:
+                raise yaml.constructor.ConstructorError(
+                    None, None, "mapping keys must be plain strings", key_node.start_mark
+                ) from None
+            if dup:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"duplicate key '{key}'", key_node.start_mark
+                )
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
+
+
+def parse_yaml(text: str, source: str = "<input>") -> dict[str, Any]:
+    """Parse YAML text into a mapping, raising InputError with a one-line message."""
+    try:
+        data = yaml.load(text, Loader=_StrictLoader)  # noqa: S506 - strict safe loader
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
+        problem = exc.problem or exc.context or "invalid YAML"
+        raise InputError(f"{source}: invalid YAML{where}: {problem}") from None
+    except yaml.YAMLError as exc:
+        raise InputError(f"{source}: invalid YAML: {str(exc).splitlines()[0]}") from None
+    if data is None:
+        raise InputError(f"{source}: the file is empty; expected a mapping with 'bridge' and 'train'")
+    if not isinstance(data, dict):
+        raise InputError(
+            f"{source}: the document is a {type(data).__name__}, expected a mapping with"
+            " sections 'bridge' and 'train'"
+        )
+    return data
+
+
+def read_input_file(path: str | Path) -> tuple[dict[str, Any], str]:
+    """Read an input file; return the parsed mapping and the SHA-256 of its bytes."""
+    p = Path(path)
+    src = str(path)
+    if not p.exists():
+        raise InputError(f"{src}: no such file")
+    if not p.is_file():
+        raise InputError(f"{src}: not a regular file")
+    size = p.stat().st_size
+    if size > MAX_INPUT_BYTES:
+        raise InputError(f"{src}: file is {size} bytes, larger than the {MAX_INPUT_BYTES} limit")
+    raw = p.read_bytes()
+    if b"\x00" in raw:
+        raise InputError(f"{src}: binary file, expected a YAML text file")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{src}: not UTF-8 text (byte {exc.start})") from None
+    if not text.strip():
+        raise InputError(f"{src}: the file is empty; expected a mapping with 'bridge' and 'train'")
+    return parse_yaml(text, src), hashlib.sha256(raw).hexdigest()
+
+
+def _fields_at(loc: tuple[Any, ...]) -> list[str]:
+    """Field names of the model at a location path (for 'did you mean' suggestions)."""
+    model: type[BaseModel] = BridgeInput
+    for part in loc:
+        field = model.model_fields.get(str(part))
+        ann = getattr(field, "annotation", None) if field else None
+        if isinstance(ann, type) and issubclass(ann, BaseModel):
+            model = ann
+        else:
+            return []
+    return list(model.model_fields)
+
+
+def format_validation_error(err: ValidationError, source: str) -> str:
+    """One line: the source, the field path and the problem of the first error."""
+    errors = err.errors(include_url=False)
+    e = errors[0]
+    loc = tuple(e.get("loc", ()))
+    path = ".".join(str(p) for p in loc) or "<root>"
+    msg = e.get("msg", "invalid value")
+    kind = e.get("type", "")
+    if kind == "extra_forbidden":
+        key = str(loc[-1]) if loc else ""
+        names = _fields_at(loc[:-1])
+        close = difflib.get_close_matches(key, names, n=1, cutoff=0.6)
+        hint = f"; did you mean '{close[0]}'?" if close else f"; allowed: {', '.join(names)}"
+        msg = f"unknown key '{key}'{hint}"
+    elif kind == "missing":
+        msg = "required field is missing"
+    elif msg.startswith("Value error, "):
+        msg = msg[len("Value error, ") :]
+    elif kind in {"float_parsing", "float_type"} and "input" in e:
+        msg = f"expected a number, got {e['input']!r}"
+    more = len(errors) - 1
+    tail = f" (and {more} more error{'s' if more > 1 else ''})" if more else ""
+    return f"{source}: {path}: {msg}{tail}"
+
+
+def validate_input(data: dict[str, Any], source: str = "<input>") -> BridgeInput:
+    """Validate a mapping into a BridgeInput, raising InputError with a one-line message."""
+    try:
+        return BridgeInput.model_validate(data)
+    except ValidationError as err:
+        raise InputError(format_validation_error(err, source)) from None
+
+
+def load_input(path: str | Path) -> BridgeInput:
+    """Read and validate a YAML input file. Raises InputError (one-line message) on bad input."""
+    data, _ = read_input_file(path)
+    return validate_input(data, str(path))
+
+
+def canonical_sha256(inp: BridgeInput) -> str:
+    """SHA-256 of the canonical JSON of a validated input (used when there is no file)."""
+    blob = json.dumps(inp.model_dump(mode="json"), sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(blob.encode()).hexdigest()

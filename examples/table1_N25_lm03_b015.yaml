@@ -1,0 +1,15 @@
+# Paper Table 1 case: N = 25, l_m = 0.3 l, beta = 0.15 (Afghani Khoraskani et al. 2016).
+# Any consistent l, EI, rhoA reproduce the same alpha; these give f_1 = 3.93 Hz.
+bridge:
+  span: 20                 # m
+  EI: 1e+10               # N m^2
+  mass_per_length: 10000   # kg/m
+train:
+  n_axles: 25
+  spacing: 6              # m  (l_m = 0.3 l)
+  axle_mass: 30000            # kg (beta = M/(rhoA l) = 0.15)
+analysis:
+  n_modes: 3
+report:
+  title: "Paper Table 1: N = 25, l_m = 0.3 l, beta = 0.15"
+  structure_id: T1-N25-0.3-0.15
