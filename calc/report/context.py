@@ -1,0 +1,314 @@
+"""The view model of the note: plain data the Jinja2 templates lay out.
+
+Everything the note prints as a number is formatted here (with :mod:`calc.report.formatting`),
+every formula is typeset here (with :mod:`calc.report.maths`) and every figure drawn here (with
+:mod:`calc.report.plots`). The templates hold all markup and all prose; the strings built here are
+data, escaped by Jinja2 like any user text.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import math
+import os
+from dataclasses import dataclass, field
+from typing import Any
+
+from calc.report import formatting as fm
+from calc.report import plots
+from calc.report.maths import Typeset, svg_data_uri, typeset
+
+__all__ = ["build_context"]
+
+WORKING_WIDTH_PX = 520.0
+"""Width available for one line of working [CSS px]; longer lines are split after the
+expression (``symbol = expression`` / ``= substituted = result``)."""
+
+
+@dataclass(frozen=True)
+class Step:
+    """One step of the closed-form working, ready to print."""
+
+    symbol: str
+    lines: list[Typeset]
+    latex: str
+    result: str
+    unit: str
+    ref: str
+    note: str
+    figure: str | None = None  # data URI of a figure shown with the step
+
+
+@dataclass(frozen=True)
+class Row:
+    """A generic table row: cells already formatted as text."""
+
+    cells: list[str]
+    css: str = ""
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+def _text(x: Any) -> str:
+    return "" if x is None else str(x)
+
+
+def _today() -> str:
+    """Date of the note: SOURCE_DATE_EPOCH if set (reproducible builds), else today."""
+    epoch = os.environ.get("SOURCE_DATE_EPOCH")
+    if epoch and epoch.strip().isdigit():
+        return _dt.datetime.fromtimestamp(int(epoch), tz=_dt.UTC).date().isoformat()
+    return _dt.date.today().isoformat()
+
+
+def _value_latex(value: float, unit: str) -> str:
+    return fm.latex_number(value) + fm.latex_unit(unit)
+
+
+def _step(ws: Any) -> Step:
+    """Typeset a WorkingStep as symbol = expression = substituted = result [unit]."""
+    sym = ws.latex_symbol.strip()
+    expr = (ws.latex_expr or "").strip()
+    subst = (ws.latex_subst or "").strip()
+    result = _value_latex(ws.value, ws.unit)
+    first = [sym]
+    if expr:
+        first.append(expr)
+    rest = []
+    if subst and subst != expr:
+        rest.append(subst)
+    if result != subst:
+        rest.append(result)
+    full = " = ".join(first + rest)
+    one = typeset(full)
+    if one.width_px <= WORKING_WIDTH_PX or not rest:
+        lines = [one]
+    else:
+        lines = [typeset(" = ".join(first)), typeset("= " + " = ".join(rest))]
+    return Step(
+        symbol=ws.symbol,
+        lines=lines,
+        latex=full,
+        result=fm.fmt_sig(ws.value),
+        unit="" if ws.unit in ("-", "") else ws.unit,
+        ref=ws.ref,
+        note=ws.note or "",
+    )
+
+
+def _meta(res: Any) -> dict[str, str]:
+    rep = res.input.report
+    return {
+        "title": _text(rep.title) or "Resonance-speed check",
+        "project": _text(rep.project),
+        "structure_id": _text(rep.structure_id),
+        "prepared_by": _text(rep.prepared_by),
+        "checked_by": _text(rep.checked_by),
+        "revision": _text(rep.revision) or "\u2013",
+        "date": _text(getattr(rep, "date", None)) or _today(),
+        "version": _text(res.version),
+        "sha256": _text(res.input_sha256),
+        "train_name": _text(getattr(res.input.train, "name", None)),
+    }
+
+
+def _inputs(res: Any) -> list[dict[str, str]]:
+    b, t, li, an = res.input.bridge, res.input.train, res.input.line, res.input.analysis
+    rows = [
+        ("Span", "l", "", fm.fmt_input(b.span), "m", "bridge.span"),
+        ("Bending stiffness", "EI", "", fm.fmt_input(b.EI), "N m²", "bridge.EI"),
+        ("Mass per unit length", "ρA", "", fm.fmt_input(b.mass_per_length), "kg/m",
+         "bridge.mass_per_length"),
+        ("Damping ratio", "ζ", "", fm.fmt_input(b.damping_ratio), "–", "bridge.damping_ratio"),
+        ("Support conditions", "", "", b.support.replace("_", " "), "", "bridge.support"),
+        ("Number of moving masses", "N", "", str(t.n_axles), "–", "train.n_axles"),
+        ("Spacing of the masses", "l", "m", fm.fmt_input(t.spacing), "m", "train.spacing"),
+        ("Mass of each moving mass", "M", "", fm.fmt_input(t.axle_mass), "kg", "train.axle_mass"),
+        ("Maximum line speed", "v", "max",
+         "not given" if li.max_speed is None
+         else f"{fm.fmt_ms(li.max_speed)} ({fm.fmt_kmh(li.max_speed)} km/h)",
+         "" if li.max_speed is None else "m/s", "line.max_speed"),
+        ("Modes in the coupled ODE", "n", "", str(an.n_modes), "–", "analysis.n_modes"),
+        ("Harmonics reported", "j", "", ", ".join(str(j) for j in an.harmonics), "–",
+         "analysis.harmonics"),
+        ("Numerical confirmation", "", "", "yes" if an.confirm else "no", "",
+         "analysis.confirm"),
+    ]
+    keys = ("quantity", "sym", "sub", "value", "unit", "field")
+    return [dict(zip(keys, r, strict=True)) for r in rows]
+
+
+def _harmonics(res: Any) -> list[dict[str, Any]]:
+    out = []
+    for h in res.harmonics:
+        out.append({
+            "j": h.j,
+            "v_p": fm.fmt_ms(h.v_p), "v_p_kmh": fm.fmt_kmh(h.v_p),
+            "v_res": fm.fmt_ms(h.v_res), "v_res_kmh": fm.fmt_kmh(h.v_res),
+            "v_res_mean": fm.fmt_ms(h.v_res_mean), "v_res_mean_kmh": fm.fmt_kmh(h.v_res_mean),
+            "cancellation": fm.fmt_fixed(h.cancellation, 3),
+            "amplitude": fm.fmt_fixed(getattr(h, "amplitude", float("nan")), 3),
+            "cancelled": bool(h.cancelled),
+            "governing": h.j == res.governing_harmonic,
+        })
+    return out
+
+
+def _confirmation(res: Any) -> dict[str, Any] | None:
+    c = res.confirmation
+    if c is None:
+        return None
+    spectrum = plots.daf_spectrum_svg(
+        c.spectrum.speeds, c.spectrum.daf_force, c.spectrum.daf_mass,
+        {"v_p": res.v_p, "v_res": res.v_res, "v_true": c.v_true},
+    )
+    period_1 = 2.0 * math.pi / res.omega_1
+    hist = plots.histories_svg(
+        [(h.label, h.speed, h.t, h.w_n) for h in c.histories], period_1=period_1
+    )
+
+    def err(a: float) -> str:
+        return fm.fmt_pct(100.0 * (a - c.alpha_true) / c.alpha_true)
+
+    alpha_rows = [
+        {"method": "Eq. (25)/(26), k masses", "alpha": fm.fmt_alpha(res.alpha),
+         "v": fm.fmt_ms(res.v_res), "v_kmh": fm.fmt_kmh(res.v_res),
+         "err": fm.fmt_pct(c.err_eq26_pct), "ref": "[AK2016] Eq. (25), (26)"},
+        {"method": "mean occupancy ᾱ", "alpha": fm.fmt_alpha(res.alpha_mean),
+         "v": fm.fmt_ms(res.v_res_mean), "v_kmh": fm.fmt_kmh(res.v_res_mean),
+         "err": fm.fmt_pct(c.err_mean_pct), "ref": "[MO]"},
+        {"method": "moving forces (α = 1)", "alpha": fm.fmt_alpha(1.0),
+         "v": fm.fmt_ms(res.v_p), "v_kmh": fm.fmt_kmh(res.v_p),
+         "err": err(1.0), "ref": "[AK2016] Eq. (23)"},
+        {"method": "speed sweep, moving masses", "alpha": fm.fmt_alpha(c.alpha_true),
+         "v": fm.fmt_ms(c.v_true), "v_kmh": fm.fmt_kmh(c.v_true), "err": "reference",
+         "ref": "[AK2016] Eq. (1)–(22)"},
+    ]
+    s, cv = c.settings, c.convergence
+    return {
+        "spectrum_svg": svg_data_uri(spectrum),
+        "histories_svg": svg_data_uri(hist),
+        "alpha_true": fm.fmt_alpha(c.alpha_true),
+        "v_true": fm.fmt_ms(c.v_true), "v_true_kmh": fm.fmt_kmh(c.v_true),
+        "daf_true": fm.fmt_daf(c.daf_true),
+        "daf_at_v_res": fm.fmt_daf(c.daf_at_v_res),
+        "daf_at_v_p": fm.fmt_daf(c.daf_at_v_p),
+        "err_eq26_pct": fm.fmt_pct(c.err_eq26_pct),
+        "err_mean_pct": fm.fmt_pct(c.err_mean_pct),
+        "alpha_rows": alpha_rows,
+        "histories": [{"label": h.label, "v": fm.fmt_ms(h.speed), "v_kmh": fm.fmt_kmh(h.speed),
+                       "daf": fm.fmt_daf(getattr(h, "daf", max(h.w_n) if h.w_n else None))}
+                      for h in c.histories],
+        "settings": {
+            "n_modes": str(s.n_modes),
+            "steps_per_period": str(s.steps_per_period),
+            "damping": fm.fmt_input(s.damping),
+            "v_min": fm.fmt_ms(s.v_min), "v_min_kmh": fm.fmt_kmh(s.v_min),
+            "v_max": fm.fmt_ms(s.v_max), "v_max_kmh": fm.fmt_kmh(s.v_max),
+            "n_speeds": str(s.n_speeds),
+            "rtol": fm.fmt_sig(getattr(s, "rtol", None), 2),
+        },
+        "convergence": {
+            "daf_change_dt_pct": fm.fmt_pct(cv.daf_change_dt_pct),
+            "alpha_change_dt_pct": fm.fmt_pct(cv.alpha_change_dt_pct),
+            "daf_change_modes_pct": fm.fmt_pct(cv.daf_change_modes_pct),
+            "alpha_change_modes_pct": fm.fmt_pct(cv.alpha_change_modes_pct),
+            "converged": bool(cv.converged),
+        },
+    }
+
+
+def _checks(res: Any) -> list[dict[str, Any]]:
+    out = []
+    for ch in res.checks:
+        out.append({
+            "name": ch.name,
+            "value": fm.fmt_sig(ch.value),
+            "limit": fm.fmt_sig(ch.limit),
+            "unit": "" if ch.unit in ("-", "") else ch.unit,
+            "utilisation": fm.fmt_fixed(ch.utilisation, 2),
+            "passed": bool(ch.passed),
+            "reference": ch.reference,
+            "note": ch.note or "",
+        })
+    return out
+
+
+def _validation() -> dict[str, Any]:
+    """This tool against the paper's Table 1, from ``calc.validation.table1_rows()``."""
+    try:
+        from calc.validation import table1_rows  # type: ignore[import-not-found]
+    except ImportError:
+        return {"available": False, "rows": []}
+    rows = []
+    for r in table1_rows():
+        get = r.get if isinstance(r, dict) else lambda k, _r=r: getattr(_r, k, None)
+        rows.append({
+            "N": _text(get("N") if get("N") is not None else get("n_axles")),
+            "spacing": _text(get("spacing_ratio") or get("l_m_over_l") or get("spacing")),
+            "k": _text(get("k")),
+            "beta": fm.fmt_fixed(get("beta"), 2),
+            "alpha_eq25_paper": fm.fmt_alpha(get("alpha_eq25_paper")),
+            "alpha_spectra_paper": fm.fmt_alpha(get("alpha_spectra_paper")),
+            "alpha_eq25_tool": fm.fmt_alpha(get("alpha_eq25_tool") or get("alpha_tool")),
+            "alpha_sweep_tool": fm.fmt_alpha(get("alpha_sweep_tool") or get("alpha_true")),
+        })
+    return {"available": True, "rows": rows}
+
+
+def build_context(res: Any) -> dict[str, Any]:
+    """Everything the note template needs, from a ``CheckResult``."""
+    b, t = res.input.bridge, res.input.train
+    steps = [_step(ws) for ws in res.working]
+    k_fig = svg_data_uri(plots.train_position_svg(b.span, list(res.k_positions), t.spacing))
+    steps = [
+        Step(**{**s.__dict__, "figure": k_fig}) if s.symbol == "k" else s for s in steps
+    ]
+    conf = _confirmation(res)
+    primary = next((h for h in res.harmonics if h.j == 1), None)
+    summary = [
+        {"method": "Eq. (26), α from k", "alpha": fm.fmt_alpha(res.alpha),
+         "v": fm.fmt_ms(res.v_res), "v_kmh": fm.fmt_kmh(res.v_res),
+         "ref": "[AK2016] Eq. (25), (26)"},
+        {"method": "mean occupancy ᾱ", "alpha": fm.fmt_alpha(res.alpha_mean),
+         "v": fm.fmt_ms(res.v_res_mean), "v_kmh": fm.fmt_kmh(res.v_res_mean), "ref": "[MO]"},
+        {"method": "moving forces", "alpha": fm.fmt_alpha(1.0),
+         "v": fm.fmt_ms(res.v_p), "v_kmh": fm.fmt_kmh(res.v_p), "ref": "[AK2016] Eq. (23)"},
+    ]
+    if conf is not None:
+        summary.append({"method": "speed sweep (moving masses)", "alpha": conf["alpha_true"],
+                        "v": conf["v_true"], "v_kmh": conf["v_true_kmh"],
+                        "ref": "[AK2016] Eq. (1)–(22)"})
+    max_speed = res.input.line.max_speed
+    return {
+        "meta": _meta(res),
+        "summary": summary,
+        "verdict": {"passed": res.passed, "n_checks": len(res.checks),
+                    "n_warnings": len(res.warnings)},
+        "key": {
+            "k": str(res.k), "beta": fm.fmt_sig(res.beta), "alpha": fm.fmt_alpha(res.alpha),
+            "alpha_mean": fm.fmt_alpha(res.alpha_mean),
+            "omega_1": fm.fmt_sig(res.omega_1), "f_1": fm.fmt_sig(res.f_1),
+            "v_p": fm.fmt_ms(res.v_p), "v_p_kmh": fm.fmt_kmh(res.v_p),
+            "v_res": fm.fmt_ms(res.v_res), "v_res_kmh": fm.fmt_kmh(res.v_res),
+            "v_res_mean": fm.fmt_ms(res.v_res_mean), "v_res_mean_kmh": fm.fmt_kmh(res.v_res_mean),
+            "governing": str(res.governing_harmonic),
+            "k_positions": ", ".join(f"{x:.2f}" for x in res.k_positions),
+            "max_speed": None if max_speed is None else fm.fmt_ms(max_speed),
+            "max_speed_kmh": None if max_speed is None else fm.fmt_kmh(max_speed),
+            "primary_cancelled": bool(primary.cancelled) if primary is not None else False,
+        },
+        "inputs": _inputs(res),
+        "analysis": {
+            "n_modes": str(res.input.analysis.n_modes),
+            "damping": fm.fmt_input(b.damping_ratio),
+            "n_axles": str(t.n_axles),
+            "confirm": bool(res.input.analysis.confirm),
+        },
+        "steps": steps,
+        "k_figure": k_fig,
+        "harmonics": _harmonics(res),
+        "warnings": [{"code": w.code, "message": w.message} for w in res.warnings],
+        "confirmation": conf,
+        "checks": _checks(res),
+        "validation": _validation(),
+    }

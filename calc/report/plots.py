@@ -1,0 +1,159 @@
+"""Figures of the engineering note, drawn with matplotlib (Agg) at printed size, as SVG text.
+
+Output is deterministic: ``svg.hashsalt`` is fixed and the SVG carries no date, so the same
+result gives byte-identical figures. Text is drawn as paths (``svg.fonttype = "path"``), so the
+figures need no fonts from the PDF engine.
+"""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Sequence
+
+__all__ = ["daf_spectrum_svg", "histories_svg", "train_position_svg"]
+
+FIG_WIDTH_IN = 6.3
+"""Printed width of full-width figures [in] (A4, 20 mm side margins: 170 mm = 6.69 in)."""
+
+_RC = {
+    "svg.hashsalt": "bridge-check",
+    "svg.fonttype": "path",
+    "font.family": "DejaVu Sans",
+    "font.size": 8.0,
+    "axes.titlesize": 8.5,
+    "axes.labelsize": 8.0,
+    "legend.fontsize": 7.0,
+    "xtick.labelsize": 7.0,
+    "ytick.labelsize": 7.0,
+    "lines.linewidth": 1.0,
+    "axes.linewidth": 0.6,
+    "grid.linewidth": 0.4,
+    "grid.alpha": 0.5,
+}
+
+_LINE_STYLES = {
+    "v_true": {"color": "#b2182b", "ls": "-"},
+    "v_res": {"color": "#2166ac", "ls": "--"},
+    "v_p": {"color": "#4d4d4d", "ls": ":"},
+}
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _to_svg(fig) -> str:
+    buf = io.StringIO()
+    fig.savefig(buf, format="svg", metadata={"Date": None}, bbox_inches=None)
+    _pyplot().close(fig)
+    return buf.getvalue()
+
+
+def train_position_svg(span: float, positions: Sequence[float], spacing: float) -> str:
+    """Static train position that gives k: beam, supports and one arrow per axle on the span.
+
+    span: l [m]; positions: axle positions x [m] measured from the left support; spacing: l_m [m].
+    """
+    import matplotlib as mpl
+
+    plt = _pyplot()
+    with mpl.rc_context(_RC):
+        fig, ax = plt.subplots(figsize=(FIG_WIDTH_IN, 1.45))
+        ax.set_axis_off()
+        pad = 0.06 * span
+        ax.set_xlim(-pad, span + pad)
+        ax.set_ylim(-0.75, 1.35)
+        ax.plot([0.0, span], [0.0, 0.0], color="black", lw=2.2, solid_capstyle="butt")
+        tri = 0.018 * span
+        for x0 in (0.0, span):
+            ax.fill([x0, x0 - tri, x0 + tri], [0.0, -0.28, -0.28], facecolor="white",
+                    edgecolor="black", lw=0.8, zorder=3)
+        ax.plot([span - 1.3 * tri, span + 1.3 * tri], [-0.36, -0.36], color="black", lw=0.8)
+        ax.plot([0.5 * span] * 2, [-0.12, 0.12], color="#777777", lw=0.6)
+        ax.text(0.5 * span, -0.45, "midspan", ha="center", va="top", fontsize=6.5,
+                color="#555555")
+        for i, x in enumerate(positions):
+            ax.annotate("", xy=(x, 0.06), xytext=(x, 0.95),
+                        arrowprops={"arrowstyle": "-|>", "lw": 1.0, "color": "#b2182b",
+                                    "shrinkA": 0, "shrinkB": 0, "mutation_scale": 8})
+            ax.text(x, 1.02, f"M{i + 1}\n{x:.2f} m", ha="center", va="bottom", fontsize=6.5)
+        if len(positions) >= 2:
+            x_a, x_b = positions[0], positions[1]
+            lo, hi = min(x_a, x_b), max(x_a, x_b)
+            ax.annotate("", xy=(lo, 0.55), xytext=(hi, 0.55),
+                        arrowprops={"arrowstyle": "<->", "lw": 0.6, "shrinkA": 0, "shrinkB": 0})
+            ax.text(0.5 * (lo + hi), 0.6, f"$l_m$ = {spacing:.2f} m", ha="center",
+                    va="bottom", fontsize=6.5)
+        ax.annotate("", xy=(0.0, -0.62), xytext=(span, -0.62),
+                    arrowprops={"arrowstyle": "<->", "lw": 0.6, "shrinkA": 0, "shrinkB": 0})
+        ax.text(0.5 * span, -0.68, f"$l$ = {span:.2f} m", ha="center", va="top", fontsize=6.5,
+                bbox={"facecolor": "white", "edgecolor": "none", "pad": 0.5})
+        fig.subplots_adjust(left=0.01, right=0.99, top=0.99, bottom=0.01)
+        return _to_svg(fig)
+
+
+def daf_spectrum_svg(
+    speeds: Sequence[float],
+    daf_force: Sequence[float],
+    daf_mass: Sequence[float],
+    markers: dict[str, float],
+) -> str:
+    """DAF against speed for moving forces and moving masses (the paper's Figs. 2 and 3).
+
+    speeds [m/s]; daf_force, daf_mass [-]; markers: vertical lines, keys ``v_p``, ``v_res``,
+    ``v_true`` (values [m/s]; a missing key is not drawn). The top axis gives km/h.
+    """
+    import matplotlib as mpl
+
+    plt = _pyplot()
+    labels = {"v_p": r"$v_p$ (Eq. 23)", "v_res": r"$v_{res}$ (Eq. 26)",
+              "v_true": r"$v_{true}$ (sweep)"}
+    with mpl.rc_context(_RC):
+        fig, ax = plt.subplots(figsize=(FIG_WIDTH_IN, 2.9))
+        ax.plot(speeds, daf_force, color="#999999", lw=1.0, label="moving forces")
+        ax.plot(speeds, daf_mass, color="black", lw=1.2, label="moving masses")
+        for key in ("v_p", "v_res", "v_true"):
+            if key in markers and markers[key] is not None:
+                st = _LINE_STYLES[key]
+                ax.axvline(markers[key], color=st["color"], ls=st["ls"], lw=0.9,
+                           label=f"{labels[key]} = {markers[key]:.2f} m/s")
+        ax.set_xlabel("speed v [m/s]")
+        ax.set_ylabel("DAF = max $W_N$ [-]")
+        ax.set_xlim(min(speeds), max(speeds))
+        ax.grid(True)
+        ax.legend(loc="upper left", frameon=False)
+        top = ax.secondary_xaxis("top", functions=(lambda v: v * 3.6, lambda k: k / 3.6))
+        top.set_xlabel("speed [km/h]")
+        fig.tight_layout(pad=0.4)
+        return _to_svg(fig)
+
+
+def histories_svg(histories: Sequence[tuple[str, float, Sequence[float], Sequence[float]]],
+                  period_1: float | None = None) -> str:
+    """Normalised midspan deflection W_N against time (the paper's Figs. 4 and 5).
+
+    histories: (label, speed [m/s], t [s], W_N [-]) tuples; period_1: T_1 = 2 pi / omega_1 [s];
+    when given, the time axis is t / T_1 as in the paper.
+    """
+    import matplotlib as mpl
+
+    plt = _pyplot()
+    styles = [_LINE_STYLES["v_true"], _LINE_STYLES["v_res"], _LINE_STYLES["v_p"]]
+    with mpl.rc_context(_RC):
+        fig, ax = plt.subplots(figsize=(FIG_WIDTH_IN, 2.7))
+        for i, (label, speed, t, w) in enumerate(histories):
+            st = styles[i % len(styles)]
+            tt = [x / period_1 for x in t] if period_1 else list(t)
+            ax.plot(tt, w, color=st["color"], ls=st["ls"], lw=0.9,
+                    label=f"{label}: v = {speed:.2f} m/s ({speed * 3.6:.1f} km/h)")
+        ax.set_xlabel("$t/T_1$ [-]" if period_1 else "t [s]")
+        ax.set_ylabel("$W_N = W(l/2,t)/W_{stat}$ [-]")
+        ax.grid(True)
+        ax.legend(loc="upper left", frameon=False)
+        fig.tight_layout(pad=0.4)
+        return _to_svg(fig)

@@ -1,0 +1,191 @@
+"""Rendering glue: Jinja2 -> HTML -> WeasyPrint -> PDF, and the atomic writing of the note.
+
+Safety: every text field of the input is user data. Jinja2 autoescapes it and the templates never
+put it into CSS or into an attribute that loads anything. WeasyPrint gets :class:`DataOnlyFetcher`,
+which serves ``data:`` URIs only and refuses every other scheme (file, http, https, ftp, ...), with
+``fail_on_errors`` so that a refused fetch stops the rendering instead of printing a note with a
+missing resource.
+"""
+
+from __future__ import annotations
+
+import base64
+import functools
+import binascii
+import os
+import tempfile
+import urllib.parse
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+__all__ = [
+    "DataOnlyFetcher",
+    "NoteError",
+    "render_html",
+    "render_pdf",
+    "templates_dir",
+    "write_note",
+]
+
+NOTE_TEMPLATE = "note.html.j2"
+
+
+class NoteError(RuntimeError):
+    """The note could not be rendered or written."""
+
+
+def templates_dir() -> Path:
+    """The templates directory: ``calc/templates`` (wheel install) or ``<repo>/templates``."""
+    import calc
+
+    here = Path(calc.__file__).resolve().parent
+    for cand in (here / "templates", here.parent / "templates"):
+        if (cand / NOTE_TEMPLATE).is_file():
+            return cand
+    raise NoteError(f"templates not found next to {here} (looked for {NOTE_TEMPLATE})")
+
+
+def _environment():
+    import jinja2
+
+    from calc.report import formatting as fm
+
+    env = jinja2.Environment(
+        loader=jinja2.FileSystemLoader(str(templates_dir())),
+        autoescape=True,
+        undefined=jinja2.StrictUndefined,
+        trim_blocks=True,
+        lstrip_blocks=True,
+        keep_trailing_newline=True,
+    )
+    env.filters.update(
+        sig=fm.fmt_sig, ms=fm.fmt_ms, kmh=fm.fmt_kmh, alpha=fm.fmt_alpha, daf=fm.fmt_daf,
+        pct=fm.fmt_pct,
+    )
+    return env
+
+
+def render_html(result: Any) -> str:
+    """The note as one standalone HTML document (CSS inline, images as data URIs)."""
+    from calc.report.context import build_context
+
+    ctx = build_context(result)
+    return _environment().get_template(NOTE_TEMPLATE).render(**ctx)
+
+
+@functools.cache
+def _make_fetcher_class():
+    from weasyprint.urls import URLFetcher, URLFetcherResponse
+
+    class _DataOnlyFetcher(URLFetcher):
+        """WeasyPrint URL fetcher that serves ``data:`` URIs and refuses everything else."""
+
+        def __init__(self) -> None:
+            super().__init__(allowed_protocols={"data"}, allow_redirects=False,
+                             fail_on_errors=True)
+
+        def fetch(self, url: str, headers: Any = None) -> Any:  # noqa: ARG002
+            mime, data = decode_data_uri(url)
+            return URLFetcherResponse(url, body=data, headers={"Content-Type": mime})
+
+    return _DataOnlyFetcher
+
+
+def decode_data_uri(url: str) -> tuple[str, bytes]:
+    """Decode a ``data:`` URI into (media type, bytes); ValueError for anything else."""
+    if not isinstance(url, str) or not url[:5].lower() == "data:":
+        scheme = url.split(":", 1)[0] if isinstance(url, str) and ":" in url else "?"
+        raise ValueError(f"refused to fetch a {scheme!r} URL: only data: URIs are allowed")
+    head, sep, payload = url[5:].partition(",")
+    if not sep:
+        raise ValueError("malformed data: URI (no comma)")
+    params = head.split(";")
+    mime = params[0].strip() or "text/plain"
+    if any(p.strip().lower() == "base64" for p in params[1:]):
+        try:
+            data = base64.b64decode(payload, validate=True)
+        except (binascii.Error, ValueError) as exc:
+            raise ValueError(f"malformed base64 in data: URI: {exc}") from exc
+    else:
+        data = urllib.parse.unquote_to_bytes(payload)
+    return mime, data
+
+
+def DataOnlyFetcher():  # noqa: N802 - factory named like the class it returns
+    """A new fetcher instance (a subclass of WeasyPrint's URLFetcher, built lazily)."""
+    return _make_fetcher_class()()
+
+
+def _can_subset_fonts() -> bool:
+    """True when WeasyPrint can subset fonts with HarfBuzz (no fallback warning)."""
+    try:
+        from weasyprint.pdf import fonts as wfonts
+
+        hb = getattr(wfonts, "harfbuzz_subset", None)
+        return bool(hb) and bool(wfonts.harfbuzz.hb_version_atleast(4, 1, 0))
+    except Exception:
+        return False
+
+
+def render_pdf(html: str) -> bytes:
+    """The PDF bytes of a note rendered by :func:`render_html`.
+
+    Fonts are subset when HarfBuzz-Subset is available; otherwise they are embedded whole
+    (WeasyPrint's fontTools fallback is deprecated and warns), so the PDF is larger but the
+    rendering is warning-free on every machine.
+    """
+    import weasyprint
+
+    doc = weasyprint.HTML(string=html, base_url=None, url_fetcher=DataOnlyFetcher())
+    pdf = doc.write_pdf(full_fonts=not _can_subset_fonts())
+    if not pdf or not pdf.startswith(b"%PDF-"):
+        raise NoteError("WeasyPrint produced no PDF")
+    return pdf
+
+
+def atomic_write(path: str | os.PathLike[str], data: bytes) -> None:
+    """Write ``data`` to ``path`` atomically: a temporary file in the same directory, then
+    ``os.replace``. On any failure the temporary file is removed and ``path`` is untouched."""
+    target = Path(path)
+    directory = target.parent if str(target.parent) else Path(".")
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, target)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+
+
+def write_note(
+    result: Any,
+    *,
+    pdf_path: str | os.PathLike[str] | None = None,
+    html_path: str | os.PathLike[str] | None = None,
+) -> None:
+    """Render the note of ``result`` and write it as PDF and/or standalone HTML.
+
+    Everything is rendered in memory first; only then are the files written, each atomically.
+    A failed rendering leaves any previous note in place and no temporary file behind.
+    """
+    if pdf_path is None and html_path is None:
+        raise ValueError("write_note needs pdf_path and/or html_path")
+    targets: Iterable[Path] = [Path(p) for p in (pdf_path, html_path) if p is not None]
+    for p in targets:
+        if not p.parent.is_dir() and str(p.parent) not in ("", "."):
+            raise NoteError(f"{p}: directory {p.parent} does not exist")
+    html = render_html(result)
+    pdf = render_pdf(html) if pdf_path is not None else None
+    if html_path is not None:
+        atomic_write(html_path, html.encode("utf-8"))
+    if pdf_path is not None:
+        assert pdf is not None
+        atomic_write(pdf_path, pdf)
