@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from calc import equations as eq
+from calc.checks import resolve_damping, run_checks, speed_range
 from calc.inputs import canonical_sha256, read_input_file, validate_input
 from calc.models import (
     Advisory,
@@ -19,6 +20,7 @@ from calc.models import (
     CheckResult,
     Confirmation,
     Convergence,
+    DampingInfo,
     Harmonic,
     History,
     SolverSettings,
@@ -59,8 +61,15 @@ def _num(x: float, sig: int = 4) -> str:
     return rf"{ms}\times 10^{{{e}}}"
 
 
-def _step(fn: Any, symbol: str, subst: str, value: float, unit: str, note: str = "",
-          latex_symbol: str | None = None) -> WorkingStep:
+def _step(
+    fn: Any,
+    symbol: str,
+    subst: str,
+    value: float,
+    unit: str,
+    note: str = "",
+    latex_symbol: str | None = None,
+) -> WorkingStep:
     f: eq.Formula = fn.latex
     return WorkingStep(
         symbol=symbol,
@@ -93,9 +102,16 @@ def _closed_form(inp: BridgeInput) -> dict[str, Any]:
         c = eq.cancellation(j, l, lm)
         harmonics.append(
             Harmonic(
-                j=j, v_p=vp, v_p_kmh=eq.ms_to_kmh(vp), v_res=vr, v_res_kmh=eq.ms_to_kmh(vr),
-                v_res_mean=vm, v_res_mean_kmh=eq.ms_to_kmh(vm), cancellation=c,
-                amplitude=eq.resonance_amplitude(j, l, lm), cancelled=c < CANCELLED_BELOW,
+                j=j,
+                v_p=vp,
+                v_p_kmh=eq.ms_to_kmh(vp),
+                v_res=vr,
+                v_res_kmh=eq.ms_to_kmh(vr),
+                v_res_mean=vm,
+                v_res_mean_kmh=eq.ms_to_kmh(vm),
+                cancellation=c,
+                amplitude=eq.resonance_amplitude(j, l, lm),
+                cancelled=c < CANCELLED_BELOW,
             )
         )
     live = [h for h in harmonics if not h.cancelled] or harmonics
@@ -103,85 +119,188 @@ def _closed_form(inp: BridgeInput) -> dict[str, Any]:
     vp1 = eq.v_p(lm, w1, 1)
 
     working = [
-        _step(eq.omega_n, "omega_1",
-              rf"\left(\frac{{\pi}}{{{_num(l)}}}\right)^2\sqrt{{\frac{{{_num(EI)}}}{{{_num(rhoA)}}}}}",
-              w1, "rad/s", latex_symbol=r"\omega_1"),
+        _step(
+            eq.omega_n,
+            "omega_1",
+            rf"\left(\frac{{\pi}}{{{_num(l)}}}\right)^2\sqrt{{\frac{{{_num(EI)}}}{{{_num(rhoA)}}}}}",
+            w1,
+            "rad/s",
+            latex_symbol=r"\omega_1",
+        ),
         _step(eq.f_n, "f_1", rf"\frac{{{_num(w1)}}}{{2\pi}}", f1, "Hz", latex_symbol="f_1"),
         _step(eq.beta, "beta", rf"\frac{{{_num(M)}}}{{{_num(rhoA)}\cdot {_num(l)}}}", be, "-"),
         WorkingStep(
-            symbol="k", latex_symbol="k",
+            symbol="k",
+            latex_symbol="k",
             latex_expr=r"\#\{x_i \in (0,l)\}\ \text{at}\ \max_{s} \sum_i \delta_{mid}(x_i)",
             latex_subst=rf"N = {N},\ l_m/l = {_num(lm / l)}",
-            value=float(k), unit="-", ref="[AK2016] §3, Eq. (24)",
-            note=(f"exact search of the static midspan influence line; maximum deflection"
-                  f" {st.deflection:.4f} W_stat with {k} masses on the span"),
+            value=float(k),
+            unit="-",
+            ref="[AK2016] §3, Eq. (24)",
+            note=(
+                f"exact search of the static midspan influence line; maximum deflection"
+                f" {st.deflection:.4f} W_stat with {k} masses on the span"
+            ),
         ),
         _step(eq.alpha, "alpha", rf"\left(1 + {k}\cdot {_num(be)}\right)^{{-1/2}}", a, "-"),
-        _step(eq.alpha_mean, "alpha_mean",
-              rf"\left(1 + {_num(be)}\cdot\frac{{{_num(l)}}}{{{_num(lm)}}}\right)^{{-1/2}}", am, "-"),
+        _step(
+            eq.alpha_mean,
+            "alpha_mean",
+            rf"\left(1 + {_num(be)}\cdot\frac{{{_num(l)}}}{{{_num(lm)}}}\right)^{{-1/2}}",
+            am,
+            "-",
+        ),
     ]
     for h in harmonics:
-        working.append(_step(
-            eq.v_p, f"v_p,{h.j}", rf"\frac{{{_num(lm)}\cdot {_num(w1)}}}{{2\pi\cdot {h.j}}}",
-            h.v_p, "m/s", note=f"{h.v_p_kmh:.1f} km/h", latex_symbol=rf"v_{{p,{h.j}}}"))
-        working.append(_step(
-            eq.v_res, f"v_res,{h.j}", rf"{_num(a)}\cdot {_num(h.v_p)}", h.v_res, "m/s",
-            note=f"{h.v_res_kmh:.1f} km/h", latex_symbol=rf"v_{{res,{h.j}}}"))
-        working.append(_step(
-            eq.cancellation, f"c_{h.j}",
-            rf"\left|\cos\left(\frac{{\pi\cdot {h.j}\cdot {_num(l)}}}{{{_num(lm)}}}\right)\right|",
-            h.cancellation, "-", note="suppressed" if h.cancelled else "",
-            latex_symbol=rf"c_{{{h.j}}}"))
+        working.append(
+            _step(
+                eq.v_p,
+                f"v_p,{h.j}",
+                rf"\frac{{{_num(lm)}\cdot {_num(w1)}}}{{2\pi\cdot {h.j}}}",
+                h.v_p,
+                "m/s",
+                note=f"{h.v_p_kmh:.1f} km/h",
+                latex_symbol=rf"v_{{p,{h.j}}}",
+            )
+        )
+        working.append(
+            _step(
+                eq.v_res,
+                f"v_res,{h.j}",
+                rf"{_num(a)}\cdot {_num(h.v_p)}",
+                h.v_res,
+                "m/s",
+                note=f"{h.v_res_kmh:.1f} km/h",
+                latex_symbol=rf"v_{{res,{h.j}}}",
+            )
+        )
+        working.append(
+            _step(
+                eq.cancellation,
+                f"c_{h.j}",
+                rf"\left|\cos\left(\frac{{\pi\cdot {h.j}\cdot {_num(l)}}}{{{_num(lm)}}}\right)\right|",
+                h.cancellation,
+                "-",
+                note="suppressed" if h.cancelled else "",
+                latex_symbol=rf"c_{{{h.j}}}",
+            )
+        )
     return dict(
-        omega_1=w1, f_1=f1, beta=be, k=k, static=st, alpha=a, alpha_mean=am, v_p=vp1,
-        v_res=eq.v_res(a, vp1), v_res_mean=eq.v_res(am, vp1), harmonics=harmonics,
-        governing_harmonic=governing, working=working,
+        omega_1=w1,
+        f_1=f1,
+        beta=be,
+        k=k,
+        static=st,
+        alpha=a,
+        alpha_mean=am,
+        v_p=vp1,
+        v_res=eq.v_res(a, vp1),
+        v_res_mean=eq.v_res(am, vp1),
+        harmonics=harmonics,
+        governing_harmonic=governing,
+        working=working,
     )
 
 
-def _warnings(inp: BridgeInput, cf: dict[str, Any]) -> list[Advisory]:
+def _warnings(inp: BridgeInput, cf: dict[str, Any], damping: DampingInfo) -> list[Advisory]:
     b, tr = inp.bridge, inp.train
     out: list[Advisory] = []
     be, k, st = cf["beta"], cf["k"], cf["static"]
     ratio = tr.spacing / b.span
     if not BETA_RANGE[0] <= be <= BETA_RANGE[1]:
-        out.append(Advisory(code="beta_range", message=(
-            f"beta = {be:.3g} is outside the range the paper studied ({BETA_RANGE[0]}-"
-            f"{BETA_RANGE[1]}); Eq. (26) is not validated there, rely on the sweep.")))
+        out.append(
+            Advisory(
+                code="beta_range",
+                message=(
+                    f"beta = {be:.3g} is outside the range the paper studied ({BETA_RANGE[0]}-"
+                    f"{BETA_RANGE[1]}); Eq. (26) is not validated there, rely on the sweep."
+                ),
+            )
+        )
     if not SPACING_RANGE[0] <= ratio <= SPACING_RANGE[1]:
-        out.append(Advisory(code="spacing_range", message=(
-            f"l_m/l = {ratio:.3g} is outside the range the paper studied ({SPACING_RANGE[0]}-"
-            f"{SPACING_RANGE[1]}); Eq. (26) is not validated there, rely on the sweep.")))
+        out.append(
+            Advisory(
+                code="spacing_range",
+                message=(
+                    f"l_m/l = {ratio:.3g} is outside the range the paper studied ({SPACING_RANGE[0]}-"
+                    f"{SPACING_RANGE[1]}); Eq. (26) is not validated there, rely on the sweep."
+                ),
+            )
+        )
     fits = math.floor(b.span / tr.spacing) + 1
     if tr.n_axles < fits:
-        out.append(Advisory(code="train_short", message=(
-            f"N = {tr.n_axles} masses never fill the span ({fits} fit at spacing"
-            f" {tr.spacing:g} m); k is limited by N and no steady state forms.")))
+        out.append(
+            Advisory(
+                code="train_short",
+                message=(
+                    f"N = {tr.n_axles} masses never fill the span ({fits} fit at spacing"
+                    f" {tr.spacing:g} m); k is limited by N and no steady state forms."
+                ),
+            )
+        )
     elif tr.n_axles < PAPER_N:
-        out.append(Advisory(code="few_masses", message=(
-            f"N = {tr.n_axles} is below the trains the paper studied (N = 15, 25); resonance"
-            " builds up over fewer cycles and the peak is broader.")))
+        out.append(
+            Advisory(
+                code="few_masses",
+                message=(
+                    f"N = {tr.n_axles} is below the trains the paper studied (N = 15, 25); resonance"
+                    " builds up over fewer cycles and the peak is broader."
+                ),
+            )
+        )
     others = {n: f for n, f in st.best_by_count.items() if n != k}
     if others:
         n2, f2 = max(others.items(), key=lambda kv: kv[1])
         if f2 >= st.deflection * (1 - NEAR_TIE):
-            out.append(Advisory(code="k_near_tie", message=(
-                f"k is a near-tie: {n2} masses give {f2:.4f} W_stat against {st.deflection:.4f}"
-                f" with k = {k} ({100 * (1 - f2 / st.deflection):.2f} % less); alpha with"
-                f" k = {n2} would be {eq.alpha(n2, be):.4f}.")))
+            out.append(
+                Advisory(
+                    code="k_near_tie",
+                    message=(
+                        f"k is a near-tie: {n2} masses give {f2:.4f} W_stat against {st.deflection:.4f}"
+                        f" with k = {k} ({100 * (1 - f2 / st.deflection):.2f} % less); alpha with"
+                        f" k = {n2} would be {eq.alpha(n2, be):.4f}."
+                    ),
+                )
+            )
     if inp.analysis.n_modes < 3:
-        out.append(Advisory(code="few_modes", message=(
-            f"n_modes = {inp.analysis.n_modes}; the paper used 3 modes.")))
-    if b.damping_ratio > 0:
-        out.append(Advisory(code="damping", message=(
-            f"damping ratio {b.damping_ratio:g} > 0: the paper validated Eq. (26) without damping;"
-            " damping lowers the peaks and shifts the resonance speed little.")))
+        out.append(
+            Advisory(
+                code="few_modes",
+                message=(f"n_modes = {inp.analysis.n_modes}; the paper used 3 modes."),
+            )
+        )
+    if damping.zeta_mass > 0:
+        out.append(
+            Advisory(
+                code="damping",
+                message=(
+                    f"damping ratio {damping.zeta_mass:g} > 0: the paper validated Eq. (26) without"
+                    " damping; damping lowers the peaks and shifts the resonance speed little."
+                ),
+            )
+        )
+    if inp.line.max_speed is None:
+        out.append(
+            Advisory(
+                code="no_speed_range",
+                message=(
+                    "line.max_speed is not given: the speed-range design checks (resonance in range,"
+                    " deck acceleration, wheel contact) were not run."
+                ),
+            )
+        )
     h1 = next((h for h in cf["harmonics"] if h.j == 1), None)
     if h1 is not None and h1.cancelled:
-        out.append(Advisory(code="primary_cancelled", message=(
-            f"the primary resonance is suppressed (|cos(pi l/l_m)| = {h1.cancellation:.3f},"
-            f" l/l_m = {b.span / tr.spacing:.3g}); harmonic j = {cf['governing_harmonic']}"
-            " governs, and the sweep's primary peak is weak.")))
+        out.append(
+            Advisory(
+                code="primary_cancelled",
+                message=(
+                    f"the primary resonance is suppressed (|cos(pi l/l_m)| = {h1.cancellation:.3f},"
+                    f" l/l_m = {b.span / tr.spacing:.3g}); harmonic j = {cf['governing_harmonic']}"
+                    " governs, and the sweep's primary peak is weak."
+                ),
+            )
+        )
     return out
 
 
@@ -197,21 +316,31 @@ def _thin(t: Any, w: Any, n: int) -> tuple[list[float], list[float]]:
     t = np.asarray(t)
     w = np.asarray(w)
     if len(t) > n:
-        idx = np.unique(np.concatenate([np.linspace(0, len(t) - 1, n).astype(int),
-                                        [int(np.argmax(w))]]))
+        idx = np.unique(
+            np.concatenate([np.linspace(0, len(t) - 1, n).astype(int), [int(np.argmax(w))]])
+        )
         t, w = t[idx], w[idx]
     return t.tolist(), w.tolist()
 
 
-def _confirm(inp: BridgeInput, cf: dict[str, Any], progress: Progress | None) -> Confirmation:
+def _confirm(
+    inp: BridgeInput, cf: dict[str, Any], damping: DampingInfo, progress: Progress | None
+) -> Confirmation:
     import numpy as np
 
     import solver
 
     b, tr = inp.bridge, inp.train
     n_modes = inp.analysis.n_modes
-    args = dict(EI=b.EI, rhoA=b.mass_per_length, span=b.span, n_axles=tr.n_axles,
-                spacing=tr.spacing, axle_mass=tr.axle_mass, damping=b.damping_ratio)
+    args = dict(
+        EI=b.EI,
+        rhoA=b.mass_per_length,
+        span=b.span,
+        n_axles=tr.n_axles,
+        spacing=tr.spacing,
+        axle_mass=tr.axle_mass,
+    )
+    z_m, z_f = damping.zeta_mass, damping.zeta_force
     vp = cf["v_p"]
     steps = _default_steps(solver.find_resonance)
     lo = 0.8 * min(cf["alpha"], cf["alpha_mean"]) * vp
@@ -222,28 +351,62 @@ def _confirm(inp: BridgeInput, cf: dict[str, Any], progress: Progress | None) ->
             progress(frac, what)
 
     tell(0.0, "primary moving-mass peak")
-    peak = solver.find_resonance(**args, v_min=lo, v_max=hi, model="mass", n_modes=n_modes,
-                                 rtol=RTOL, steps_per_period=steps)
+    peak = solver.find_resonance(
+        **args,
+        v_min=lo,
+        v_max=hi,
+        model="mass",
+        n_modes=n_modes,
+        rtol=RTOL,
+        steps_per_period=steps,
+        damping=z_m,
+    )
     tell(0.2, "convergence: half time step")
-    peak_dt = solver.find_resonance(**args, v_min=lo, v_max=hi, model="mass", n_modes=n_modes,
-                                    rtol=RTOL, steps_per_period=2 * steps)
+    peak_dt = solver.find_resonance(
+        **args,
+        v_min=lo,
+        v_max=hi,
+        model="mass",
+        n_modes=n_modes,
+        rtol=RTOL,
+        steps_per_period=2 * steps,
+        damping=z_m,
+    )
     tell(0.4, "convergence: two more modes")
-    peak_m = solver.find_resonance(**args, v_min=lo, v_max=hi, model="mass",
-                                   n_modes=min(n_modes + 2, 50), rtol=RTOL,
-                                   steps_per_period=steps)
+    peak_m = solver.find_resonance(
+        **args,
+        v_min=lo,
+        v_max=hi,
+        model="mass",
+        n_modes=min(n_modes + 2, 50),
+        rtol=RTOL,
+        steps_per_period=steps,
+        damping=z_m,
+    )
     tell(0.6, "DAF spectra")
     speeds = np.linspace(SPECTRUM_RANGE[0] * vp, SPECTRUM_RANGE[1] * vp, SPECTRUM_POINTS)
-    d_force = solver.daf_spectrum(**args, speeds=speeds, model="force", n_modes=n_modes,
-                                  steps_per_period=steps)
+    d_force = solver.daf_spectrum(
+        **args, speeds=speeds, model="force", n_modes=n_modes, steps_per_period=steps, damping=z_f
+    )
     tell(0.75, "DAF spectra")
-    d_mass = solver.daf_spectrum(**args, speeds=speeds, model="mass", n_modes=n_modes,
-                                 steps_per_period=steps)
+    d_mass = solver.daf_spectrum(
+        **args, speeds=speeds, model="mass", n_modes=n_modes, steps_per_period=steps, damping=z_m
+    )
     tell(0.9, "time histories")
     histories = []
-    for label, v in (("true resonance v_true", peak.speed), ("Eq. (26) v_res", cf["v_res"]),
-                     ("moving force v_p", vp)):
-        h = solver.simulate(**args, speed=float(v), model="mass", n_modes=n_modes,
-                            steps_per_period=steps)
+    for label, v in (
+        ("true resonance v_true", peak.speed),
+        ("Eq. (26) v_res", cf["v_res"]),
+        ("moving force v_p", vp),
+    ):
+        h = solver.simulate(
+            **args,
+            speed=float(v),
+            model="mass",
+            n_modes=n_modes,
+            steps_per_period=steps,
+            damping=z_m,
+        )
         t, w = _thin(h.t, h.w_n, HISTORY_POINTS)
         histories.append(History(label=label, speed=float(v), t=t, w_n=w, daf=float(h.daf)))
     tell(1.0, "done")
@@ -268,12 +431,21 @@ def _confirm(inp: BridgeInput, cf: dict[str, Any], progress: Progress | None) ->
         daf_at_v_p=histories[2].daf,
         err_eq26_pct=pct(cf["alpha"], a_true),
         err_mean_pct=pct(cf["alpha_mean"], a_true),
-        spectrum=Spectrum(speeds=speeds.tolist(), daf_force=np.asarray(d_force).tolist(),
-                          daf_mass=np.asarray(d_mass).tolist()),
+        spectrum=Spectrum(
+            speeds=speeds.tolist(),
+            daf_force=np.asarray(d_force).tolist(),
+            daf_mass=np.asarray(d_mass).tolist(),
+        ),
         histories=histories,
-        settings=SolverSettings(n_modes=n_modes, steps_per_period=steps,
-                                damping=b.damping_ratio, v_min=lo, v_max=hi,
-                                n_speeds=SPECTRUM_POINTS, rtol=RTOL),
+        settings=SolverSettings(
+            n_modes=n_modes,
+            steps_per_period=steps,
+            damping=z_m,
+            v_min=lo,
+            v_max=hi,
+            n_speeds=SPECTRUM_POINTS,
+            rtol=RTOL,
+        ),
         convergence=Convergence(**conv, converged=all(v < CONVERGED_PCT for v in conv.values())),
     )
 
@@ -287,7 +459,9 @@ def _as_input(inp: BridgeInput | dict[str, Any] | str | Path) -> tuple[BridgeInp
     if isinstance(inp, (str, Path)):
         data, sha = read_input_file(inp)
         return validate_input(data, str(inp)), sha
-    raise TypeError(f"check_bridge() takes a BridgeInput, a dict or a path, not {type(inp).__name__}")
+    raise TypeError(
+        f"check_bridge() takes a BridgeInput, a dict or a path, not {type(inp).__name__}"
+    )
 
 
 def check_bridge(
@@ -305,15 +479,28 @@ def check_bridge(
     """
     model, sha = _as_input(inp)
     cf = _closed_form(model)
+    damping = resolve_damping(model)
+    warnings = _warnings(model, cf, damping)
     do_confirm = model.analysis.confirm if confirm is None else confirm
-    confirmation = _confirm(model, cf, progress) if do_confirm else None
+    confirmation = _confirm(model, cf, damping, progress) if do_confirm else None
+    checks, range_sweep = [], None
+    if do_confirm:
+        if progress is not None:
+            progress(1.0, "design checks over the speed range")
+        checks, range_sweep = run_checks(model, {**cf, "warnings": warnings}, confirmation, damping)
     st = cf.pop("static")
+    verifications = [c for c in checks if not c.informative]
     return CheckResult(
         input=model,
         input_sha256=sha,
         k_positions=[u * model.bridge.span for u in st.positions],
         k_best_by_count=st.best_by_count,
-        warnings=_warnings(model, {**cf, "static": st}),
+        warnings=warnings,
+        damping=damping,
+        speed_range=speed_range(model),
         confirmation=confirmation,
+        range_sweep=range_sweep,
+        checks=checks,
+        passed=all(c.passed for c in verifications) if verifications else None,
         **cf,
     )

@@ -47,10 +47,12 @@ def _main_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print the CheckResult as JSON to stdout")
     p.add_argument("-o", "--output", metavar="PDF", help="write the engineering note (PDF)")
     p.add_argument("--html", metavar="HTML", help="also write the note as standalone HTML")
-    p.add_argument("--no-confirm", action="store_true",
-                   help="skip the numerical sweep (closed form only)")
-    p.add_argument("--fail-on-check", action="store_true",
-                   help="exit 1 when any design check fails")
+    p.add_argument(
+        "--no-confirm", action="store_true", help="skip the numerical sweep (closed form only)"
+    )
+    p.add_argument(
+        "--fail-on-check", action="store_true", help="exit 1 when any design check fails"
+    )
     p.add_argument("--version", action="version", version=f"bridge-check {__version__}")
     return p
 
@@ -90,8 +92,10 @@ def summary(res) -> str:  # type: ignore[no-untyped-def]
     for h in res.harmonics:
         flag = "  suppressed" if h.cancelled else ""
         gov = "  <- governs" if h.j == res.governing_harmonic else ""
-        lines.append(f"  {h.j:<3} {h.v_p_kmh:11.1f}  {h.v_res_kmh:18.1f}  {h.v_res_mean_kmh:22.1f}"
-                     f"  {h.cancellation:17.3f}{flag}{gov}")
+        lines.append(
+            f"  {h.j:<3} {h.v_p_kmh:11.1f}  {h.v_res_kmh:18.1f}  {h.v_res_mean_kmh:22.1f}"
+            f"  {h.cancellation:17.3f}{flag}{gov}"
+        )
     c = res.confirmation
     if c is not None:
         lines.append(
@@ -188,8 +192,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             from calc.report import write_note
         except ImportError as exc:  # report extra not importable
             return _fail(f"cannot write the note: {exc}", 1)
-        write_note(res, pdf_path=Path(out) if out else None,
-                   html_path=Path(args.html) if args.html else None)
+        write_note(
+            res,
+            pdf_path=Path(out) if out else None,
+            html_path=Path(args.html) if args.html else None,
+        )
         for target in (out, args.html):
             if target:
                 print(f"wrote {target}", file=sys.stderr)

@@ -23,8 +23,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TypeVar
 
-G = 9.81
-"""Gravitational acceleration g [m/s^2], as used for W_stat and the axle loads."""
+G = 9.80665
+"""Standard gravity g [m/s^2] (ISO 80000-3), as used for W_stat and the axle loads."""
 
 F = TypeVar("F", bound=Callable[..., float])
 

@@ -10,7 +10,7 @@ The section and field names of ``BridgeInput`` are a public contract that other 
 from __future__ import annotations
 
 import math
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 from pydantic import (
     AfterValidator,
@@ -20,6 +20,7 @@ from pydantic import (
     Field,
     WithJsonSchema,
     field_validator,
+    model_validator,
 )
 
 from calc._version import __version__
@@ -49,7 +50,8 @@ def _quantity(kind: str, *, allow_zero: bool = False) -> Any:
 
     schema = {
         "anyOf": [
-            {"type": "number", "exclusiveMinimum": 0} if not allow_zero
+            {"type": "number", "exclusiveMinimum": 0}
+            if not allow_zero
             else {"type": "number", "minimum": 0},
             {"type": "string", "description": f"quantity with a unit, e.g. '{example}'"},
         ]
@@ -62,6 +64,9 @@ Mass = _quantity("mass")
 Speed = _quantity("speed")
 FlexuralRigidity = _quantity("flexural_rigidity")
 MassPerLength = _quantity("mass_per_length")
+Acceleration = _quantity("acceleration")
+Stiffness = _quantity("stiffness")
+DampingCoefficient = _quantity("damping_coefficient", allow_zero=True)
 
 
 def _strict_number(v: Any) -> Any:
@@ -79,6 +84,31 @@ def _finite(v: float) -> float:
 Ratio = Annotated[float, BeforeValidator(_strict_number), AfterValidator(_finite)]
 
 
+def _damping_value(v: Any) -> float | str:
+    if v == "en1991-2":
+        return v
+    if isinstance(v, bool) or not isinstance(v, (int, float, str)):
+        raise ValueError("expected a damping ratio such as 0.01, or 'en1991-2'")
+    try:
+        x = float(v)
+    except ValueError:
+        raise ValueError(
+            f"'{v}' is not a damping ratio (a number such as 0.01) or 'en1991-2'"
+        ) from None
+    if not (math.isfinite(x) and 0.0 <= x < 1.0):
+        raise ValueError(f"damping ratio must be in [0, 1), got {x:g}")
+    return x
+
+
+DampingRatio = Annotated[
+    float | str,
+    BeforeValidator(_damping_value),
+    WithJsonSchema(
+        {"anyOf": [{"type": "number", "minimum": 0, "exclusiveMaximum": 1}, {"const": "en1991-2"}]}
+    ),
+]
+
+
 class _Section(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
@@ -91,11 +121,22 @@ class Bridge(_Section):
     mass_per_length: MassPerLength = Field(
         description="Mass per unit length rho A of the deck, including ballast and track [kg/m]."
     )
-    damping_ratio: Ratio = Field(
+    damping_ratio: DampingRatio = Field(
         default=0.0,
-        ge=0.0,
-        lt=1.0,
-        description="Modal damping ratio zeta, same for all modes [-] (0 as in the paper).",
+        description=(
+            "Modal damping ratio zeta, same for all modes [-] (0 as in the paper), or"
+            " 'en1991-2' for the EN 1991-2 Table 6.6 lower bound of bridge.deck_type."
+        ),
+    )
+    deck_type: Literal["steel_composite", "prestressed_concrete", "reinforced_concrete"] | None = (
+        Field(default=None, description="Deck type for damping_ratio: en1991-2 (Table 6.6).")
+    )
+    track: Literal["ballasted", "direct_fastened"] = Field(
+        default="ballasted",
+        description="Track form; sets the deck acceleration limit (3.5 or 5 m/s^2).",
+    )
+    acceleration_limit: Acceleration | None = Field(
+        default=None, description="Override of the peak deck acceleration limit [m/s^2]."
     )
     support: str = Field(
         default="simply_supported",
@@ -109,6 +150,15 @@ class Bridge(_Section):
             raise ValueError(f"support '{v}' is not supported; only 'simply_supported' is")
         return v
 
+    @model_validator(mode="after")
+    def _deck_for_en(self) -> Bridge:
+        if self.damping_ratio == "en1991-2" and self.deck_type is None:
+            raise ValueError(
+                "damping_ratio 'en1991-2' needs bridge.deck_type (steel_composite,"
+                " prestressed_concrete or reinforced_concrete)"
+            )
+        return self
+
 
 class Train(_Section):
     """A train of N identical masses at equal spacing, at constant speed."""
@@ -120,9 +170,31 @@ class Train(_Section):
 
 
 class Line(_Section):
-    """The line the bridge carries."""
+    """The line the bridge carries; sets the speed range of the design checks."""
 
     max_speed: Speed | None = Field(default=None, description="Maximum line speed [m/s].")
+    min_speed: Speed = Field(
+        default=40.0, description="Lower end of the checked speed range [m/s] (EN 1991-2: 40)."
+    )
+    design_speed_factor: Ratio = Field(
+        default=1.2,
+        ge=1.0,
+        le=2.0,
+        description="Maximum design speed / max_speed [-] (EN 1991-2 §6.4.6.2: 1.2).",
+    )
+
+    @model_validator(mode="after")
+    def _range(self) -> Line:
+        if (
+            self.max_speed is not None
+            and self.design_speed_factor * self.max_speed <= self.min_speed
+        ):
+            raise ValueError(
+                f"the checked speed range is empty: design_speed_factor x max_speed ="
+                f" {self.design_speed_factor * self.max_speed:.4g} m/s is not above min_speed ="
+                f" {self.min_speed:.4g} m/s"
+            )
+        return self
 
 
 class Analysis(_Section):
@@ -274,13 +346,57 @@ class Check(_Result):
     """A design check: value against limit, with its reference."""
 
     name: str
-    value: float | None
-    limit: float | None
+    value: float | None = Field(description="Computed value, in ``unit``.")
+    limit: float | None = Field(description="Limit, in ``unit`` (None: no limit).")
     unit: str
-    utilisation: float | None
+    utilisation: float | None = Field(description="value/limit (wheel contact: 1 - P_min/Mg).")
     passed: bool
+    informative: bool = Field(
+        default=False, description="Reported fact; does not decide CheckResult.passed."
+    )
     reference: str
     note: str = ""
+    governing_harmonic: int | None = None
+
+    @property
+    def status(self) -> str:
+        """PASS / FAIL for verifications; OK / NOTE for informative records."""
+        if self.informative:
+            return "OK" if self.passed else "NOTE"
+        return "PASS" if self.passed else "FAIL"
+
+
+class DampingInfo(_Result):
+    """Damping used in the runs and where it comes from."""
+
+    zeta_mass: float = Field(description="Damping ratio of the moving-mass runs [-].")
+    zeta_force: float = Field(description="Damping ratio of the moving-force runs [-].")
+    delta_zeta: float = Field(description="EN 1991-2 Eq. (6.13) addition in zeta_force [-].")
+    source: str
+
+
+class SweepPeak(_Result):
+    """A local DAF peak of the range sweep."""
+
+    speed: float = Field(description="[m/s]")
+    daf: float
+    harmonic: int = Field(description="Nearest closed-form harmonic j.")
+    ratio_to_eq26: float = Field(description="speed / v_res,j [-].")
+    acc_max: float = Field(description="Peak midspan acceleration at this speed [m/s^2].")
+
+
+class RangeSweep(_Result):
+    """Moving-mass sweep over the whole checked speed range."""
+
+    speeds: list[float] = Field(description="[m/s]")
+    daf: list[float]
+    acc_max: list[float] = Field(description="[m/s^2]")
+    contact_min: list[float] = Field(description="Minimum contact force of any mass [N].")
+    n_modes: int
+    v_min: float
+    v_max: float
+    peaks: list[SweepPeak]
+    acc_limit: float = Field(description="[m/s^2]")
 
 
 class CheckResult(_Result):
@@ -306,9 +422,16 @@ class CheckResult(_Result):
     governing_harmonic: int = Field(description="Harmonic with the largest amplitude.")
     warnings: list[Advisory]
     working: list[WorkingStep]
+    damping: DampingInfo
+    speed_range: tuple[float, float] | None = Field(
+        default=None, description="Checked speed range [m/s] (None without line.max_speed)."
+    )
     confirmation: Confirmation | None = None
+    range_sweep: RangeSweep | None = None
     checks: list[Check] = Field(default_factory=list)
-    passed: bool | None = None
+    passed: bool | None = Field(
+        default=None, description="All verifications passed (None: no checks were run)."
+    )
 
 
 __all__ = [
@@ -320,13 +443,16 @@ __all__ = [
     "CheckResult",
     "Confirmation",
     "Convergence",
+    "DampingInfo",
     "Harmonic",
     "History",
     "Line",
+    "RangeSweep",
     "MAX_AXLES",
     "Report",
     "SolverSettings",
     "Spectrum",
+    "SweepPeak",
     "Train",
     "WorkingStep",
 ]

@@ -105,8 +105,10 @@ def static_max(n_axles: int, spacing_ratio: float) -> StaticMax:
             k = len(us)
             if f > best_by_count.get(k, -1.0):
                 best_by_count[k] = f
-            if best is None or f > best[0] * (1 + 1e-9) or (
-                f >= best[0] * (1 - 1e-9) and k > best[1]
+            if (
+                best is None
+                or f > best[0] * (1 + 1e-9)
+                or (f >= best[0] * (1 - 1e-9) and k > best[1])
             ):
                 best = (f, k, s)
     assert best is not None
