@@ -71,8 +71,14 @@ def parse_yaml(text: str, source: str = "<input>") -> dict[str, Any]:
         raise InputError(f"{source}: invalid YAML{where}: {problem}") from None
     except yaml.YAMLError as exc:
         raise InputError(f"{source}: invalid YAML: {str(exc).splitlines()[0]}") from None
+    except RecursionError:
+        raise InputError(f"{source}: invalid YAML: nested too deeply") from None
+    except ValueError as exc:  # e.g. an integer literal above Python's int/str digit limit
+        raise InputError(f"{source}: invalid YAML: {str(exc).splitlines()[0]}") from None
     if data is None:
-        raise InputError(f"{source}: the file is empty; expected a mapping with 'bridge' and 'train'")
+        raise InputError(
+            f"{source}: the file is empty; expected a mapping with 'bridge' and 'train'"
+        )
     if not isinstance(data, dict):
         raise InputError(
             f"{source}: the document is a {type(data).__name__}, expected a mapping with"
@@ -120,6 +126,9 @@ def _fields_at(loc: tuple[Any, ...]) -> list[str]:
 def format_validation_error(err: ValidationError, source: str) -> str:
     """One line: the source, the field path and the problem of the first error."""
     errors = err.errors(include_url=False)
+    # An unknown key usually explains a "missing" one next to it (`spaceing` -> spacing missing):
+    # report it first, so the message carries the did-you-mean hint.
+    errors.sort(key=lambda x: x.get("type") != "extra_forbidden")
     e = errors[0]
     loc = tuple(e.get("loc", ()))
     path = ".".join(str(p) for p in loc) or "<root>"

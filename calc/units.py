@@ -8,8 +8,20 @@ only when a string with a unit is met, so ``import calc`` stays light.
 from __future__ import annotations
 
 import math
+import re
 from functools import lru_cache
 from typing import Any
+
+# A quantity string is a number followed by a unit expression: unit names joined by spaces, '*'
+# or '/', each with an optional power ('^2', '**-1'), one level of parentheses allowed. pint on
+# its own is too lenient for an input file: it drops characters it cannot tokenise ('25 m?',
+# '25 m#x'), multiplies juxtaposed numbers ('2 3 m' = 6 m, '25 m 3' = 75 m) and reads a bare unit
+# as one of it ('m' = 1 m). Such strings are rejected here before pint sees them.
+_NUM = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+_ATOM = r"[A-Za-z_\u00b0\u00b5\u03bc\u03a9]+"
+_POW = r"(?:\s*(?:\^|\*\*)\s*[-+]?\d+(?:\.\d+)?)?"
+_FACTOR = rf"(?:{_ATOM}{_POW}|\(\s*{_ATOM}{_POW}(?:\s*[*/]\s*{_ATOM}{_POW}|\s+{_ATOM}{_POW})*\s*\){_POW})"
+_QUANTITY = re.compile(rf"\s*{_NUM}\s*{_FACTOR}(?:\s*[*/]\s*{_FACTOR}|\s+{_FACTOR})*\s*")
 
 
 @lru_cache(maxsize=1)
@@ -41,7 +53,12 @@ def to_si(value: Any, kind: str) -> float:
     if isinstance(value, bool):
         raise ValueError(f"expected a number or a {kind.replace('_', ' ')} such as '{example}'")
     if isinstance(value, (int, float)):
-        return float(value)
+        try:
+            return float(value)
+        except OverflowError:  # an integer literal beyond the float range
+            raise ValueError(
+                "the integer is beyond the range of a float (about 1.8e308)"
+            ) from None
     if not isinstance(value, str):
         raise ValueError(
             f"expected a number or a {kind.replace('_', ' ')} such as '{example}',"
@@ -52,6 +69,10 @@ def to_si(value: Any, kind: str) -> float:
         return float(text)
     except ValueError:
         pass
+    if not _QUANTITY.fullmatch(text):
+        raise ValueError(
+            f"'{value}' is not a number or a quantity with a unit (e.g. '{example}')"
+        )
     ureg = _registry()
     try:
         q = ureg.Quantity(text)
