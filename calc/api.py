@@ -23,6 +23,7 @@ from calc.models import (
     DampingInfo,
     Harmonic,
     History,
+    OscillatorComparison,
     SolverSettings,
     Spectrum,
     WorkingStep,
@@ -42,6 +43,8 @@ SPECTRUM_RANGE = (0.3, 1.2)  # v/v_p of the plotted spectrum
 SPECTRUM_POINTS = 181
 HISTORY_POINTS = 800
 RTOL = 1e-3
+OMEGA_AGREEMENT = 2.0
+"""[AK2016] Fig. 7: moving mass and moving oscillator agree for Omega >= 2."""
 
 Progress = Callable[[float, str], None]
 
@@ -409,6 +412,41 @@ def _confirm(
         )
         t, w = _thin(h.t, h.w_n, HISTORY_POINTS)
         histories.append(History(label=label, speed=float(v), t=t, w_n=w, daf=float(h.daf)))
+    osc = None
+    if tr.suspension_stiffness is not None:
+        tell(0.95, "moving oscillators")
+        oargs = dict(
+            args,
+            suspension_stiffness=tr.suspension_stiffness,
+            suspension_damping=tr.suspension_damping,
+        )
+        o_peak = solver.find_resonance(
+            **oargs,
+            v_min=0.6 * lo,
+            v_max=hi,
+            model="oscillator",
+            n_modes=n_modes,
+            rtol=RTOL,
+            steps_per_period=steps,
+            damping=z_m,
+        )
+        o_spec = solver.daf_spectrum(
+            **oargs,
+            speeds=speeds,
+            model="oscillator",
+            n_modes=n_modes,
+            steps_per_period=steps,
+            damping=z_m,
+        )
+        osc = OscillatorComparison(
+            omega_ratio=eq.omega_ratio(tr.suspension_stiffness, tr.axle_mass, cf["omega_1"]),
+            v_true=float(o_peak.speed),
+            alpha_true=float(o_peak.speed) / vp,
+            daf_true=float(o_peak.daf),
+            speed_diff_pct=100.0 * (float(o_peak.speed) - float(peak.speed)) / float(peak.speed),
+            daf_diff_pct=100.0 * (float(o_peak.daf) - float(peak.daf)) / float(peak.daf),
+            daf_spectrum=np.asarray(o_spec).tolist(),
+        )
     tell(1.0, "done")
 
     a_true = float(peak.speed) / vp
@@ -446,6 +484,7 @@ def _confirm(
             n_speeds=SPECTRUM_POINTS,
             rtol=RTOL,
         ),
+        oscillator=osc,
         convergence=Convergence(**conv, converged=all(v < CONVERGED_PCT for v in conv.values())),
     )
 
@@ -483,6 +522,30 @@ def check_bridge(
     warnings = _warnings(model, cf, damping)
     do_confirm = model.analysis.confirm if confirm is None else confirm
     confirmation = _confirm(model, cf, damping, progress) if do_confirm else None
+    omega_s = None
+    if model.train.suspension_stiffness is not None:
+        omega_s = eq.omega_ratio(
+            model.train.suspension_stiffness, model.train.axle_mass, cf["omega_1"]
+        )
+        if omega_s < OMEGA_AGREEMENT:
+            o = confirmation.oscillator if confirmation is not None else None
+            diff = (
+                f"; for this bridge the oscillator's primary resonance is"
+                f" {o.speed_diff_pct:+.2f} % in speed and {o.daf_diff_pct:+.1f} % in DAF from"
+                " the moving-mass one"
+                if o is not None
+                else "; run the confirmation to compute the difference for this bridge"
+            )
+            warnings.append(
+                Advisory(
+                    code="suspension_soft",
+                    message=(
+                        f"Omega = sqrt(K_s/M)/omega_1 = {omega_s:.2f} < {OMEGA_AGREEMENT:g}: outside the"
+                        " range where the paper found the moving-mass resonance speed close to the moving"
+                        f" oscillator's (Fig. 7){diff}."
+                    ),
+                )
+            )
     checks, range_sweep = [], None
     if do_confirm:
         if progress is not None:
@@ -497,6 +560,7 @@ def check_bridge(
         k_best_by_count=st.best_by_count,
         warnings=warnings,
         damping=damping,
+        suspension_omega=omega_s,
         speed_range=speed_range(model),
         confirmation=confirmation,
         range_sweep=range_sweep,

@@ -179,6 +179,22 @@ def W_stat(axle_mass: float, span: float, EI: float) -> float:
     return axle_mass * G * span**3 / (48.0 * EI)
 
 
+@equation(r"\Omega", r"\frac{\sqrt{K_s/M}}{\omega_1}", "[AK2016] §4, Fig. 7")
+def omega_ratio(suspension_stiffness: float, axle_mass: float, omega_1: float) -> float:
+    """Suspension frequency ratio of a sprung axle, [AK2016] §4 (Fig. 7).
+
+    suspension_stiffness: K_s [N/m]; axle_mass: M [kg]; omega_1 [rad/s]. The paper finds the
+    moving-mass resonance close to the oscillator's for Omega >= 2. Returns Omega [-].
+    """
+    for name, v in (
+        ("suspension_stiffness", suspension_stiffness),
+        ("axle_mass", axle_mass),
+        ("omega_1", omega_1),
+    ):
+        _positive(name, v)
+    return math.sqrt(suspension_stiffness / axle_mass) / omega_1
+
+
 def ms_to_kmh(v: float) -> float:
     """Convert a speed from m/s to km/h (boundary conversion for display)."""
     return v * 3.6

@@ -167,6 +167,19 @@ class Train(_Section):
     spacing: Length = Field(description="Spacing l_m between consecutive masses [m].")
     axle_mass: Mass = Field(description="Mass M of each moving mass (one axle) [kg].")
     name: str | None = Field(default=None, max_length=200, description="Train name (free text).")
+    suspension_stiffness: Stiffness | None = Field(
+        default=None,
+        description="Spring K_s of a sprung axle [N/m] (None: unsprung moving masses).",
+    )
+    suspension_damping: DampingCoefficient = Field(
+        default=0.0, description="Viscous damper c_s of a sprung axle [N s/m]."
+    )
+
+    @model_validator(mode="after")
+    def _damper_needs_spring(self) -> Train:
+        if self.suspension_damping > 0 and self.suspension_stiffness is None:
+            raise ValueError("suspension_damping needs suspension_stiffness")
+        return self
 
 
 class Line(_Section):
@@ -325,6 +338,18 @@ class Convergence(_Result):
     converged: bool = Field(description="All four changes below CONVERGED_PCT.")
 
 
+class OscillatorComparison(_Result):
+    """Sprung axles (moving oscillators) against moving masses, [AK2016] Figs 6-7."""
+
+    omega_ratio: float = Field(description="Omega = sqrt(K_s/M)/omega_1 [-].")
+    v_true: float = Field(description="Primary resonance of the oscillator train [m/s].")
+    alpha_true: float = Field(description="v_true / v_p of the oscillator train [-].")
+    daf_true: float
+    speed_diff_pct: float = Field(description="(v_osc - v_mass)/v_mass [%].")
+    daf_diff_pct: float = Field(description="(DAF_osc - DAF_mass)/DAF_mass [%].")
+    daf_spectrum: list[float] = Field(description="Oscillator DAF at Spectrum.speeds.")
+
+
 class Confirmation(_Result):
     """Numerical confirmation of Eq. (26) by a moving-mass speed sweep ([AK2016] Eq. 1-22)."""
 
@@ -340,6 +365,7 @@ class Confirmation(_Result):
     histories: list[History]
     settings: SolverSettings
     convergence: Convergence
+    oscillator: OscillatorComparison | None = None
 
 
 class Check(_Result):
@@ -423,6 +449,9 @@ class CheckResult(_Result):
     warnings: list[Advisory]
     working: list[WorkingStep]
     damping: DampingInfo
+    suspension_omega: float | None = Field(
+        default=None, description="Omega = sqrt(K_s/M)/omega_1 of sprung axles [-]."
+    )
     speed_range: tuple[float, float] | None = Field(
         default=None, description="Checked speed range [m/s] (None without line.max_speed)."
     )
@@ -447,6 +476,7 @@ __all__ = [
     "Harmonic",
     "History",
     "Line",
+    "OscillatorComparison",
     "RangeSweep",
     "MAX_AXLES",
     "Report",
