@@ -114,7 +114,7 @@ def _closed_form(inp: BridgeInput) -> dict[str, Any]:
                 v_res_mean_kmh=eq.ms_to_kmh(vm),
                 cancellation=c,
                 amplitude=eq.resonance_amplitude(j, l, lm),
-                cancelled=c < CANCELLED_BELOW,
+                cancelled=eq.is_cancelled(j, l, lm, CANCELLED_BELOW),
             )
         )
     live = [h for h in harmonics if not h.cancelled] or harmonics

@@ -148,6 +148,19 @@ def cancellation(j: int, span: float, spacing: float) -> float:
     return abs(math.cos(math.pi * j * span / spacing))
 
 
+def is_cancelled(j: int, span: float, spacing: float, threshold: float) -> bool:
+    """True when the j-th resonance is suppressed, [YYH1997].
+
+    Suppression happens where cancellation(j) is below ``threshold`` near l/l_m = (2i-1)/(2j)
+    with i >= 2. Near i = 1 (l/l_m = 1/(2j), K_j = 1) the cosine also vanishes, but the
+    amplitude K/(1-K^2) cos(pi/(2K)) tends to pi/4: that is not a cancellation.
+    """
+    if cancellation(j, span, spacing) >= threshold:
+        return False
+    i = round((2.0 * j * span / spacing + 1.0) / 2.0)
+    return i >= 2
+
+
 @equation(
     r"A_j",
     r"\frac{K_j}{\left|1-K_j^2\right|}\,c_j,\quad K_j=\frac{l_m}{2jl}",
