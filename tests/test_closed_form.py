@@ -191,11 +191,6 @@ def test_primary_cancelled_at_l_over_lm_1p5(valid_input):
     assert "primary_cancelled" in {w.code for w in res.warnings}
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="calc/api.py _closed_form sets cancelled = |cos(pi j l/l_m)| < 0.1, which flags "
-    "l/l_m = 1/(2j) (K_j = 1, i = 1 in REFERENCES.md) although that is not a cancellation",
-)
 def test_primary_not_cancelled_at_l_over_lm_0p5(valid_input):
     """l/l_m = 0.5 is not a cancellation (REFERENCES.md): K = l_m/(2 l) = 1, amplitude pi/4."""
     valid_input["bridge"]["span"] = 10.0
