@@ -265,6 +265,7 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
     for p in range(n_p):
         klo = klo_a[p]
         khi = khi_a[p]
+        kzh = khi if model == MODEL_OSC else klo - 1  # body states only for oscillators
         forced = p < n_forced
         nst = ns[p]
         h = (t_b[p] - t_a[p]) / nst
@@ -322,7 +323,7 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
                 sv[i] = qdd[i]
                 tq[i] = q[i] + h2 * qd[i]
                 tv[i] = qd[i] + h2 * qdd[i]
-            for k in range(klo, khi + 1):
+            for k in range(klo, kzh + 1):
                 sz[k] = zd[k]
                 szd[k] = zdd[k]
                 tz[k] = z[k] + h2 * zd[k]
@@ -334,14 +335,14 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
             for i in range(n):
                 sq[i] += 2.0 * tv[i]
                 sv[i] += 2.0 * qdd[i]
-            for k in range(klo, khi + 1):
+            for k in range(klo, kzh + 1):
                 sz[k] += 2.0 * tzd[k]
                 szd[k] += 2.0 * zdd[k]
             for i in range(n):
                 vv = tv[i]
                 tq[i] = q[i] + h2 * vv
                 tv[i] = qd[i] + h2 * qdd[i]
-            for k in range(klo, khi + 1):
+            for k in range(klo, kzh + 1):
                 vz = tzd[k]
                 tz[k] = z[k] + h2 * vz
                 tzd[k] = zd[k] + h2 * zdd[k]
@@ -350,14 +351,14 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
             for i in range(n):
                 sq[i] += 2.0 * tv[i]
                 sv[i] += 2.0 * qdd[i]
-            for k in range(klo, khi + 1):
+            for k in range(klo, kzh + 1):
                 sz[k] += 2.0 * tzd[k]
                 szd[k] += 2.0 * zdd[k]
             for i in range(n):
                 vv = tv[i]
                 tq[i] = q[i] + h * vv
                 tv[i] = qd[i] + h * qdd[i]
-            for k in range(klo, khi + 1):
+            for k in range(klo, kzh + 1):
                 vz = tzd[k]
                 tz[k] = z[k] + h * vz
                 tzd[k] = zd[k] + h * zdd[k]
@@ -369,7 +370,7 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
             for i in range(n):
                 q[i] += h6 * (sq[i] + tv[i])
                 qd[i] += h6 * (sv[i] + qdd[i])
-            for k in range(klo, khi + 1):
+            for k in range(klo, kzh + 1):
                 z[k] += h6 * (sz[k] + tzd[k])
                 zd[k] += h6 * (szd[k] + zdd[k])
     return w_max, acc_max, c_min, w_max_nodes

@@ -47,10 +47,11 @@ __all__ = [
     "find_resonance",
 ]
 
-#: Default RK4 steps per period of the highest mode included.  Chosen so that doubling it changes
-#: the DAF by < 1e-4 relative for the paper's cases (3 modes, beta <= 0.2); see
-#: tests/test_solver_convergence.py.
-DEFAULT_STEPS_PER_PERIOD = 20
+#: Default RK4 steps per period of the highest mode included.  Chosen so that the DAF is converged
+#: to < 1e-4 relative: measured <= 6e-5 against steps_per_period=256 over Table 1 cases and
+#: moving-force trains, 3 and 5 modes, v/v_p in 0.5..1.1 (the error is 4th order: the RK4 phase
+#: error of the highest mode); see tests/test_solver_convergence.py.
+DEFAULT_STEPS_PER_PERIOD = 24
 #: Cap on the number of RK4 steps of one passage (forced phase + tail); above it ValueError.
 MAX_STEPS = 5_000_000
 #: Standard gravity, m/s^2 (DAF, w_n are independent of it; contact forces scale with it).

@@ -1,0 +1,40 @@
+"""Time-step and mode convergence at the default settings."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from solver import DEFAULT_STEPS_PER_PERIOD, daf_spectrum, find_resonance
+
+L, EI, RHOA = 20.0, 1.0e10, 1.0e4
+OMEGA1 = (math.pi / L) ** 2 * math.sqrt(EI / RHOA)
+
+
+def _kw(n, ratio, beta):
+    return dict(EI=EI, rhoA=RHOA, span=L, n_axles=n, spacing=ratio * L, axle_mass=beta * RHOA * L)
+
+
+CASES = [(15, 0.3, 0.15, "mass"), (15, 0.6, 0.20, "mass"), (25, 0.3, 0.20, "mass"),
+         (15, 0.3, 0.10, "force")]
+
+
+@pytest.mark.parametrize(("n", "ratio", "beta", "model"), CASES)
+def test_doubling_steps_changes_daf_below_1e4(n, ratio, beta, model):
+    vp = ratio * L * OMEGA1 / (2 * math.pi)
+    v = np.array([0.5, 0.78, 0.85, 0.92, 1.0, 1.1]) * vp
+    d1 = daf_spectrum(**_kw(n, ratio, beta), speeds=v, model=model)
+    d2 = daf_spectrum(**_kw(n, ratio, beta), speeds=v, model=model,
+                      steps_per_period=2 * DEFAULT_STEPS_PER_PERIOD)
+    assert np.max(np.abs(d1 / d2 - 1.0)) < 1e-4
+
+
+def test_mode_convergence_of_primary_peak():
+    vp = 0.3 * L * OMEGA1 / (2 * math.pi)
+    kw = _kw(15, 0.3, 0.15)
+    r3 = find_resonance(**kw, v_min=0.6 * vp, v_max=1.1 * vp, n_modes=3)
+    r5 = find_resonance(**kw, v_min=0.6 * vp, v_max=1.1 * vp, n_modes=5)
+    assert r5.speed / r3.speed == pytest.approx(1.0, abs=3e-3)
+    assert r5.daf / r3.daf == pytest.approx(1.0, abs=1e-2)
