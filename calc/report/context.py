@@ -116,22 +116,39 @@ def _inputs(res: Any) -> list[dict[str, str]]:
     rows = [
         ("Span", "l", "", fm.fmt_input(b.span), "m", "bridge.span"),
         ("Bending stiffness", "EI", "", fm.fmt_input(b.EI), "N m²", "bridge.EI"),
-        ("Mass per unit length", "ρA", "", fm.fmt_input(b.mass_per_length), "kg/m",
-         "bridge.mass_per_length"),
+        (
+            "Mass per unit length",
+            "ρA",
+            "",
+            fm.fmt_input(b.mass_per_length),
+            "kg/m",
+            "bridge.mass_per_length",
+        ),
         ("Damping ratio", "ζ", "", fm.fmt_input(b.damping_ratio), "–", "bridge.damping_ratio"),
         ("Support conditions", "", "", b.support.replace("_", " "), "", "bridge.support"),
         ("Number of moving masses", "N", "", str(t.n_axles), "–", "train.n_axles"),
         ("Spacing of the masses", "l", "m", fm.fmt_input(t.spacing), "m", "train.spacing"),
         ("Mass of each moving mass", "M", "", fm.fmt_input(t.axle_mass), "kg", "train.axle_mass"),
-        ("Maximum line speed", "v", "max",
-         "not given" if li.max_speed is None
-         else f"{fm.fmt_ms(li.max_speed)} ({fm.fmt_kmh(li.max_speed)} km/h)",
-         "" if li.max_speed is None else "m/s", "line.max_speed"),
+        (
+            "Maximum line speed",
+            "v",
+            "max",
+            "not given"
+            if li.max_speed is None
+            else f"{fm.fmt_ms(li.max_speed)} ({fm.fmt_kmh(li.max_speed)} km/h)",
+            "" if li.max_speed is None else "m/s",
+            "line.max_speed",
+        ),
         ("Modes in the coupled ODE", "n", "", str(an.n_modes), "–", "analysis.n_modes"),
-        ("Harmonics reported", "j", "", ", ".join(str(j) for j in an.harmonics), "–",
-         "analysis.harmonics"),
-        ("Numerical confirmation", "", "", "yes" if an.confirm else "no", "",
-         "analysis.confirm"),
+        (
+            "Harmonics reported",
+            "j",
+            "",
+            ", ".join(str(j) for j in an.harmonics),
+            "–",
+            "analysis.harmonics",
+        ),
+        ("Numerical confirmation", "", "", "yes" if an.confirm else "no", "", "analysis.confirm"),
     ]
     keys = ("quantity", "sym", "sub", "value", "unit", "field")
     return [dict(zip(keys, r, strict=True)) for r in rows]
@@ -140,16 +157,21 @@ def _inputs(res: Any) -> list[dict[str, str]]:
 def _harmonics(res: Any) -> list[dict[str, Any]]:
     out = []
     for h in res.harmonics:
-        out.append({
-            "j": h.j,
-            "v_p": fm.fmt_ms(h.v_p), "v_p_kmh": fm.fmt_kmh(h.v_p),
-            "v_res": fm.fmt_ms(h.v_res), "v_res_kmh": fm.fmt_kmh(h.v_res),
-            "v_res_mean": fm.fmt_ms(h.v_res_mean), "v_res_mean_kmh": fm.fmt_kmh(h.v_res_mean),
-            "cancellation": fm.fmt_fixed(h.cancellation, 3),
-            "amplitude": fm.fmt_fixed(getattr(h, "amplitude", float("nan")), 3),
-            "cancelled": bool(h.cancelled),
-            "governing": h.j == res.governing_harmonic,
-        })
+        out.append(
+            {
+                "j": h.j,
+                "v_p": fm.fmt_ms(h.v_p),
+                "v_p_kmh": fm.fmt_kmh(h.v_p),
+                "v_res": fm.fmt_ms(h.v_res),
+                "v_res_kmh": fm.fmt_kmh(h.v_res),
+                "v_res_mean": fm.fmt_ms(h.v_res_mean),
+                "v_res_mean_kmh": fm.fmt_kmh(h.v_res_mean),
+                "cancellation": fm.fmt_fixed(h.cancellation, 3),
+                "amplitude": fm.fmt_fixed(getattr(h, "amplitude", float("nan")), 3),
+                "cancelled": bool(h.cancelled),
+                "governing": h.j == res.governing_harmonic,
+            }
+        )
     return out
 
 
@@ -158,7 +180,9 @@ def _confirmation(res: Any) -> dict[str, Any] | None:
     if c is None:
         return None
     spectrum = plots.daf_spectrum_svg(
-        c.spectrum.speeds, c.spectrum.daf_force, c.spectrum.daf_mass,
+        c.spectrum.speeds,
+        c.spectrum.daf_force,
+        c.spectrum.daf_mass,
         {"v_p": res.v_p, "v_res": res.v_res, "v_true": c.v_true},
     )
     period_1 = 2.0 * math.pi / res.omega_1
@@ -170,40 +194,69 @@ def _confirmation(res: Any) -> dict[str, Any] | None:
         return fm.fmt_pct(100.0 * (a - c.alpha_true) / c.alpha_true)
 
     alpha_rows = [
-        {"method": "Eq. (25)/(26), k masses", "alpha": fm.fmt_alpha(res.alpha),
-         "v": fm.fmt_ms(res.v_res), "v_kmh": fm.fmt_kmh(res.v_res),
-         "err": fm.fmt_pct(c.err_eq26_pct), "ref": "[AK2016] Eq. (25), (26)"},
-        {"method": "mean occupancy ᾱ", "alpha": fm.fmt_alpha(res.alpha_mean),
-         "v": fm.fmt_ms(res.v_res_mean), "v_kmh": fm.fmt_kmh(res.v_res_mean),
-         "err": fm.fmt_pct(c.err_mean_pct), "ref": "[MO]"},
-        {"method": "moving forces (α = 1)", "alpha": fm.fmt_alpha(1.0),
-         "v": fm.fmt_ms(res.v_p), "v_kmh": fm.fmt_kmh(res.v_p),
-         "err": err(1.0), "ref": "[AK2016] Eq. (23)"},
-        {"method": "speed sweep, moving masses", "alpha": fm.fmt_alpha(c.alpha_true),
-         "v": fm.fmt_ms(c.v_true), "v_kmh": fm.fmt_kmh(c.v_true), "err": "reference",
-         "ref": "[AK2016] Eq. (1)–(22)"},
+        {
+            "method": "Eq. (25)/(26), k masses",
+            "alpha": fm.fmt_alpha(res.alpha),
+            "v": fm.fmt_ms(res.v_res),
+            "v_kmh": fm.fmt_kmh(res.v_res),
+            "err": fm.fmt_pct(c.err_eq26_pct),
+            "ref": "[AK2016] Eq. (25), (26)",
+        },
+        {
+            "method": "mean occupancy ᾱ",
+            "alpha": fm.fmt_alpha(res.alpha_mean),
+            "v": fm.fmt_ms(res.v_res_mean),
+            "v_kmh": fm.fmt_kmh(res.v_res_mean),
+            "err": fm.fmt_pct(c.err_mean_pct),
+            "ref": "[MO]",
+        },
+        {
+            "method": "moving forces (α = 1)",
+            "alpha": fm.fmt_alpha(1.0),
+            "v": fm.fmt_ms(res.v_p),
+            "v_kmh": fm.fmt_kmh(res.v_p),
+            "err": err(1.0),
+            "ref": "[AK2016] Eq. (23)",
+        },
+        {
+            "method": "speed sweep, moving masses",
+            "alpha": fm.fmt_alpha(c.alpha_true),
+            "v": fm.fmt_ms(c.v_true),
+            "v_kmh": fm.fmt_kmh(c.v_true),
+            "err": "reference",
+            "ref": "[AK2016] Eq. (1)–(22)",
+        },
     ]
     s, cv = c.settings, c.convergence
     return {
         "spectrum_svg": svg_data_uri(spectrum),
         "histories_svg": svg_data_uri(hist),
         "alpha_true": fm.fmt_alpha(c.alpha_true),
-        "v_true": fm.fmt_ms(c.v_true), "v_true_kmh": fm.fmt_kmh(c.v_true),
+        "v_true": fm.fmt_ms(c.v_true),
+        "v_true_kmh": fm.fmt_kmh(c.v_true),
         "daf_true": fm.fmt_daf(c.daf_true),
         "daf_at_v_res": fm.fmt_daf(c.daf_at_v_res),
         "daf_at_v_p": fm.fmt_daf(c.daf_at_v_p),
         "err_eq26_pct": fm.fmt_pct(c.err_eq26_pct),
         "err_mean_pct": fm.fmt_pct(c.err_mean_pct),
         "alpha_rows": alpha_rows,
-        "histories": [{"label": h.label, "v": fm.fmt_ms(h.speed), "v_kmh": fm.fmt_kmh(h.speed),
-                       "daf": fm.fmt_daf(getattr(h, "daf", max(h.w_n) if h.w_n else None))}
-                      for h in c.histories],
+        "histories": [
+            {
+                "label": h.label,
+                "v": fm.fmt_ms(h.speed),
+                "v_kmh": fm.fmt_kmh(h.speed),
+                "daf": fm.fmt_daf(getattr(h, "daf", max(h.w_n) if h.w_n else None)),
+            }
+            for h in c.histories
+        ],
         "settings": {
             "n_modes": str(s.n_modes),
             "steps_per_period": str(s.steps_per_period),
             "damping": fm.fmt_input(s.damping),
-            "v_min": fm.fmt_ms(s.v_min), "v_min_kmh": fm.fmt_kmh(s.v_min),
-            "v_max": fm.fmt_ms(s.v_max), "v_max_kmh": fm.fmt_kmh(s.v_max),
+            "v_min": fm.fmt_ms(s.v_min),
+            "v_min_kmh": fm.fmt_kmh(s.v_min),
+            "v_max": fm.fmt_ms(s.v_max),
+            "v_max_kmh": fm.fmt_kmh(s.v_max),
             "n_speeds": str(s.n_speeds),
             "rtol": fm.fmt_sig(getattr(s, "rtol", None), 2),
         },
@@ -217,41 +270,123 @@ def _confirmation(res: Any) -> dict[str, Any] | None:
     }
 
 
+def _unit_text(unit: str | None) -> str:
+    """A unit for plain text: "-" dropped, powers as superscripts (m/s^2 -> m/s²)."""
+    if unit is None or unit.strip() in ("", "-", "1"):
+        return ""
+    return unit.replace("^2", "\u00b2").replace("^3", "\u00b3").replace("^-1", "\u207b\u00b9")
+
+
+def _quantity_text(x: float | None, unit: str) -> str:
+    """A check value or limit as text; speeds [m/s] also in km/h."""
+    if x is None:
+        return "\u2013"
+    if unit == "m/s":
+        return f"{fm.fmt_ms(x)} ({fm.fmt_kmh(x)} km/h)"
+    return fm.fmt_sig(x)
+
+
+def _status(ch: Any) -> str:
+    st = getattr(ch, "status", None)
+    if isinstance(st, str) and st:
+        return st
+    if getattr(ch, "informative", False):
+        return "OK" if ch.passed else "NOTE"
+    return "PASS" if ch.passed else "FAIL"
+
+
 def _checks(res: Any) -> list[dict[str, Any]]:
     out = []
     for ch in res.checks:
-        out.append({
-            "name": ch.name,
-            "value": fm.fmt_sig(ch.value),
-            "limit": fm.fmt_sig(ch.limit),
-            "unit": "" if ch.unit in ("-", "") else ch.unit,
-            "utilisation": fm.fmt_fixed(ch.utilisation, 2),
-            "passed": bool(ch.passed),
-            "reference": ch.reference,
-            "note": ch.note or "",
-        })
+        out.append(
+            {
+                "name": ch.name,
+                "value": _quantity_text(ch.value, ch.unit),
+                "limit": _quantity_text(ch.limit, ch.unit),
+                "unit": _unit_text(ch.unit),
+                "utilisation": fm.fmt_fixed(ch.utilisation, 2),
+                "passed": bool(ch.passed),
+                "informative": bool(getattr(ch, "informative", False)),
+                "status": _status(ch),
+                "reference": ch.reference,
+                "note": ch.note or "",
+            }
+        )
     return out
 
 
+def _range_sweep(res: Any) -> dict[str, Any] | None:
+    rs = getattr(res, "range_sweep", None)
+    if rs is None:
+        return None
+    peaks = [p.speed for p in rs.peaks]
+    svg = plots.range_sweep_svg(
+        rs.speeds, rs.daf, rs.acc_max, rs.acc_limit, getattr(res, "speed_range", None), peaks
+    )
+    return {
+        "svg": svg_data_uri(svg),
+        "n_speeds": str(len(rs.speeds)),
+        "n_modes": str(rs.n_modes),
+        "v_min": fm.fmt_ms(rs.v_min),
+        "v_min_kmh": fm.fmt_kmh(rs.v_min),
+        "v_max": fm.fmt_ms(rs.v_max),
+        "v_max_kmh": fm.fmt_kmh(rs.v_max),
+        "acc_limit": fm.fmt_sig(rs.acc_limit, 3),
+        "acc_peak": fm.fmt_sig(max(rs.acc_max), 3) if rs.acc_max else "\u2013",
+        "daf_peak": fm.fmt_daf(max(rs.daf)) if rs.daf else "\u2013",
+        "peaks": [
+            {
+                "v": fm.fmt_ms(p.speed),
+                "v_kmh": fm.fmt_kmh(p.speed),
+                "daf": fm.fmt_daf(p.daf),
+                "j": str(p.harmonic),
+                "ratio": fm.fmt_fixed(p.ratio_to_eq26, 3),
+                "acc": fm.fmt_sig(p.acc_max, 3),
+            }
+            for p in rs.peaks
+        ],
+    }
+
+
+def _damping(res: Any) -> dict[str, str] | None:
+    d = getattr(res, "damping", None)
+    if d is None:
+        return None
+    return {
+        "zeta_mass_pct": fm.fmt_sig(100.0 * d.zeta_mass, 3),
+        "zeta_force_pct": fm.fmt_sig(100.0 * d.zeta_force, 3),
+        "delta_zeta_pct": fm.fmt_sig(100.0 * d.delta_zeta, 3),
+        "source": d.source,
+    }
+
+
 def _validation() -> dict[str, Any]:
-    """This tool against the paper's Table 1, from ``calc.validation.table1_rows()``."""
+    """This tool against the paper's Table 1, from ``calc.validation.table1_rows()``.
+
+    Only a missing module leaves the appendix as a marked TODO; an error inside
+    ``table1_rows()`` propagates (the note is not printed with a broken validation table).
+    """
     try:
-        from calc.validation import table1_rows  # type: ignore[import-not-found]
+        from calc.validation import table1_rows
     except ImportError:
         return {"available": False, "rows": []}
     rows = []
     for r in table1_rows():
-        get = r.get if isinstance(r, dict) else lambda k, _r=r: getattr(_r, k, None)
-        rows.append({
-            "N": _text(get("N") if get("N") is not None else get("n_axles")),
-            "spacing": _text(get("spacing_ratio") or get("l_m_over_l") or get("spacing")),
-            "k": _text(get("k")),
-            "beta": fm.fmt_fixed(get("beta"), 2),
-            "alpha_eq25_paper": fm.fmt_alpha(get("alpha_eq25_paper")),
-            "alpha_spectra_paper": fm.fmt_alpha(get("alpha_spectra_paper")),
-            "alpha_eq25_tool": fm.fmt_alpha(get("alpha_eq25_tool") or get("alpha_tool")),
-            "alpha_sweep_tool": fm.fmt_alpha(get("alpha_sweep_tool") or get("alpha_true")),
-        })
+        rows.append(
+            {
+                "N": str(r["n_axles"]),
+                "spacing": f"{r['spacing_ratio']:g}",
+                "beta": fm.fmt_fixed(r["beta"], 2),
+                "k_paper": str(r["k_paper"]),
+                "k_tool": str(r["k_tool"]),
+                "alpha_eq25_paper": fm.fmt_alpha(r["alpha_eq25_paper"]),
+                "alpha_eq25_tool": fm.fmt_alpha(r["alpha_eq25_tool"]),
+                "alpha_spectra_paper": fm.fmt_alpha(r["alpha_spectra_paper"]),
+                "alpha_true_tool": fm.fmt_alpha(r["alpha_true_tool"]),
+                "diff_spectra": fm.fmt_fixed(r["diff_spectra"], 3),
+                "err_eq25_pct": fm.fmt_pct(r["err_eq25_pct"]),
+            }
+        )
     return {"available": True, "rows": rows}
 
 
@@ -260,37 +395,68 @@ def build_context(res: Any) -> dict[str, Any]:
     b, t = res.input.bridge, res.input.train
     steps = [_step(ws) for ws in res.working]
     k_fig = svg_data_uri(plots.train_position_svg(b.span, list(res.k_positions), t.spacing))
-    steps = [
-        Step(**{**s.__dict__, "figure": k_fig}) if s.symbol == "k" else s for s in steps
-    ]
+    steps = [Step(**{**s.__dict__, "figure": k_fig}) if s.symbol == "k" else s for s in steps]
     conf = _confirmation(res)
     primary = next((h for h in res.harmonics if h.j == 1), None)
     summary = [
-        {"method": "Eq. (26), α from k", "alpha": fm.fmt_alpha(res.alpha),
-         "v": fm.fmt_ms(res.v_res), "v_kmh": fm.fmt_kmh(res.v_res),
-         "ref": "[AK2016] Eq. (25), (26)"},
-        {"method": "mean occupancy ᾱ", "alpha": fm.fmt_alpha(res.alpha_mean),
-         "v": fm.fmt_ms(res.v_res_mean), "v_kmh": fm.fmt_kmh(res.v_res_mean), "ref": "[MO]"},
-        {"method": "moving forces", "alpha": fm.fmt_alpha(1.0),
-         "v": fm.fmt_ms(res.v_p), "v_kmh": fm.fmt_kmh(res.v_p), "ref": "[AK2016] Eq. (23)"},
+        {
+            "method": "Eq. (26), α from k",
+            "alpha": fm.fmt_alpha(res.alpha),
+            "v": fm.fmt_ms(res.v_res),
+            "v_kmh": fm.fmt_kmh(res.v_res),
+            "ref": "[AK2016] Eq. (25), (26)",
+        },
+        {
+            "method": "mean occupancy ᾱ",
+            "alpha": fm.fmt_alpha(res.alpha_mean),
+            "v": fm.fmt_ms(res.v_res_mean),
+            "v_kmh": fm.fmt_kmh(res.v_res_mean),
+            "ref": "[MO]",
+        },
+        {
+            "method": "moving forces",
+            "alpha": fm.fmt_alpha(1.0),
+            "v": fm.fmt_ms(res.v_p),
+            "v_kmh": fm.fmt_kmh(res.v_p),
+            "ref": "[AK2016] Eq. (23)",
+        },
     ]
     if conf is not None:
-        summary.append({"method": "speed sweep (moving masses)", "alpha": conf["alpha_true"],
-                        "v": conf["v_true"], "v_kmh": conf["v_true_kmh"],
-                        "ref": "[AK2016] Eq. (1)–(22)"})
+        summary.append(
+            {
+                "method": "speed sweep (moving masses)",
+                "alpha": conf["alpha_true"],
+                "v": conf["v_true"],
+                "v_kmh": conf["v_true_kmh"],
+                "ref": "[AK2016] Eq. (1)–(22)",
+            }
+        )
     max_speed = res.input.line.max_speed
     return {
         "meta": _meta(res),
         "summary": summary,
-        "verdict": {"passed": res.passed, "n_checks": len(res.checks),
-                    "n_warnings": len(res.warnings)},
+        "verdict": {
+            "passed": res.passed,
+            "n_checks": len(res.checks),
+            "n_verifications": sum(1 for c in res.checks if not getattr(c, "informative", False)),
+            "failed": [
+                c.name for c in res.checks if not c.passed and not getattr(c, "informative", False)
+            ],
+            "n_warnings": len(res.warnings),
+        },
         "key": {
-            "k": str(res.k), "beta": fm.fmt_sig(res.beta), "alpha": fm.fmt_alpha(res.alpha),
+            "k": str(res.k),
+            "beta": fm.fmt_sig(res.beta),
+            "alpha": fm.fmt_alpha(res.alpha),
             "alpha_mean": fm.fmt_alpha(res.alpha_mean),
-            "omega_1": fm.fmt_sig(res.omega_1), "f_1": fm.fmt_sig(res.f_1),
-            "v_p": fm.fmt_ms(res.v_p), "v_p_kmh": fm.fmt_kmh(res.v_p),
-            "v_res": fm.fmt_ms(res.v_res), "v_res_kmh": fm.fmt_kmh(res.v_res),
-            "v_res_mean": fm.fmt_ms(res.v_res_mean), "v_res_mean_kmh": fm.fmt_kmh(res.v_res_mean),
+            "omega_1": fm.fmt_sig(res.omega_1),
+            "f_1": fm.fmt_sig(res.f_1),
+            "v_p": fm.fmt_ms(res.v_p),
+            "v_p_kmh": fm.fmt_kmh(res.v_p),
+            "v_res": fm.fmt_ms(res.v_res),
+            "v_res_kmh": fm.fmt_kmh(res.v_res),
+            "v_res_mean": fm.fmt_ms(res.v_res_mean),
+            "v_res_mean_kmh": fm.fmt_kmh(res.v_res_mean),
             "governing": str(res.governing_harmonic),
             "k_positions": ", ".join(f"{x:.2f}" for x in res.k_positions),
             "max_speed": None if max_speed is None else fm.fmt_ms(max_speed),
@@ -310,5 +476,15 @@ def build_context(res: Any) -> dict[str, Any]:
         "warnings": [{"code": w.code, "message": w.message} for w in res.warnings],
         "confirmation": conf,
         "checks": _checks(res),
+        "range_sweep": _range_sweep(res),
+        "damping": _damping(res),
+        "speed_range": None
+        if getattr(res, "speed_range", None) is None
+        else {
+            "v_min": fm.fmt_ms(res.speed_range[0]),
+            "v_min_kmh": fm.fmt_kmh(res.speed_range[0]),
+            "v_max": fm.fmt_ms(res.speed_range[1]),
+            "v_max_kmh": fm.fmt_kmh(res.speed_range[1]),
+        },
         "validation": _validation(),
     }

@@ -10,7 +10,7 @@ from __future__ import annotations
 import io
 from collections.abc import Sequence
 
-__all__ = ["daf_spectrum_svg", "histories_svg", "train_position_svg"]
+__all__ = ["daf_spectrum_svg", "histories_svg", "range_sweep_svg", "train_position_svg"]
 
 FIG_WIDTH_IN = 6.3
 """Printed width of full-width figures [in] (A4, 20 mm side margins: 170 mm = 6.69 in)."""
@@ -71,28 +71,64 @@ def train_position_svg(span: float, positions: Sequence[float], spacing: float) 
         ax.plot([0.0, span], [0.0, 0.0], color="black", lw=2.2, solid_capstyle="butt")
         tri = 0.018 * span
         for x0 in (0.0, span):
-            ax.fill([x0, x0 - tri, x0 + tri], [0.0, -0.28, -0.28], facecolor="white",
-                    edgecolor="black", lw=0.8, zorder=3)
+            ax.fill(
+                [x0, x0 - tri, x0 + tri],
+                [0.0, -0.28, -0.28],
+                facecolor="white",
+                edgecolor="black",
+                lw=0.8,
+                zorder=3,
+            )
         ax.plot([span - 1.3 * tri, span + 1.3 * tri], [-0.36, -0.36], color="black", lw=0.8)
         ax.plot([0.5 * span] * 2, [-0.12, 0.12], color="#777777", lw=0.6)
-        ax.text(0.5 * span, -0.45, "midspan", ha="center", va="top", fontsize=6.5,
-                color="#555555")
+        ax.text(0.5 * span, -0.45, "midspan", ha="center", va="top", fontsize=6.5, color="#555555")
         for i, x in enumerate(positions):
-            ax.annotate("", xy=(x, 0.06), xytext=(x, 0.95),
-                        arrowprops={"arrowstyle": "-|>", "lw": 1.0, "color": "#b2182b",
-                                    "shrinkA": 0, "shrinkB": 0, "mutation_scale": 8})
+            ax.annotate(
+                "",
+                xy=(x, 0.06),
+                xytext=(x, 0.95),
+                arrowprops={
+                    "arrowstyle": "-|>",
+                    "lw": 1.0,
+                    "color": "#b2182b",
+                    "shrinkA": 0,
+                    "shrinkB": 0,
+                    "mutation_scale": 8,
+                },
+            )
             ax.text(x, 1.02, f"M{i + 1}\n{x:.2f} m", ha="center", va="bottom", fontsize=6.5)
         if len(positions) >= 2:
             x_a, x_b = positions[0], positions[1]
             lo, hi = min(x_a, x_b), max(x_a, x_b)
-            ax.annotate("", xy=(lo, 0.55), xytext=(hi, 0.55),
-                        arrowprops={"arrowstyle": "<->", "lw": 0.6, "shrinkA": 0, "shrinkB": 0})
-            ax.text(0.5 * (lo + hi), 0.6, f"$l_m$ = {spacing:.2f} m", ha="center",
-                    va="bottom", fontsize=6.5)
-        ax.annotate("", xy=(0.0, -0.62), xytext=(span, -0.62),
-                    arrowprops={"arrowstyle": "<->", "lw": 0.6, "shrinkA": 0, "shrinkB": 0})
-        ax.text(0.5 * span, -0.68, f"$l$ = {span:.2f} m", ha="center", va="top", fontsize=6.5,
-                bbox={"facecolor": "white", "edgecolor": "none", "pad": 0.5})
+            ax.annotate(
+                "",
+                xy=(lo, 0.55),
+                xytext=(hi, 0.55),
+                arrowprops={"arrowstyle": "<->", "lw": 0.6, "shrinkA": 0, "shrinkB": 0},
+            )
+            ax.text(
+                0.5 * (lo + hi),
+                0.6,
+                f"$l_m$ = {spacing:.2f} m",
+                ha="center",
+                va="bottom",
+                fontsize=6.5,
+            )
+        ax.annotate(
+            "",
+            xy=(0.0, -0.62),
+            xytext=(span, -0.62),
+            arrowprops={"arrowstyle": "<->", "lw": 0.6, "shrinkA": 0, "shrinkB": 0},
+        )
+        ax.text(
+            0.5 * span,
+            -0.68,
+            f"$l$ = {span:.2f} m",
+            ha="center",
+            va="top",
+            fontsize=6.5,
+            bbox={"facecolor": "white", "edgecolor": "none", "pad": 0.5},
+        )
         fig.subplots_adjust(left=0.01, right=0.99, top=0.99, bottom=0.01)
         return _to_svg(fig)
 
@@ -111,8 +147,11 @@ def daf_spectrum_svg(
     import matplotlib as mpl
 
     plt = _pyplot()
-    labels = {"v_p": r"$v_p$ (Eq. 23)", "v_res": r"$v_{res}$ (Eq. 26)",
-              "v_true": r"$v_{true}$ (sweep)"}
+    labels = {
+        "v_p": r"$v_p$ (Eq. 23)",
+        "v_res": r"$v_{res}$ (Eq. 26)",
+        "v_true": r"$v_{true}$ (sweep)",
+    }
     with mpl.rc_context(_RC):
         fig, ax = plt.subplots(figsize=(FIG_WIDTH_IN, 2.9))
         ax.plot(speeds, daf_force, color="#999999", lw=1.0, label="moving forces")
@@ -120,8 +159,13 @@ def daf_spectrum_svg(
         for key in ("v_p", "v_res", "v_true"):
             if key in markers and markers[key] is not None:
                 st = _LINE_STYLES[key]
-                ax.axvline(markers[key], color=st["color"], ls=st["ls"], lw=0.9,
-                           label=f"{labels[key]} = {markers[key]:.2f} m/s")
+                ax.axvline(
+                    markers[key],
+                    color=st["color"],
+                    ls=st["ls"],
+                    lw=0.9,
+                    label=f"{labels[key]} = {markers[key]:.2f} m/s",
+                )
         ax.set_xlabel("speed v [m/s]")
         ax.set_ylabel("DAF = max $W_N$ [-]")
         ax.set_xlim(min(speeds), max(speeds))
@@ -133,8 +177,10 @@ def daf_spectrum_svg(
         return _to_svg(fig)
 
 
-def histories_svg(histories: Sequence[tuple[str, float, Sequence[float], Sequence[float]]],
-                  period_1: float | None = None) -> str:
+def histories_svg(
+    histories: Sequence[tuple[str, float, Sequence[float], Sequence[float]]],
+    period_1: float | None = None,
+) -> str:
     """Normalised midspan deflection W_N against time (the paper's Figs. 4 and 5).
 
     histories: (label, speed [m/s], t [s], W_N [-]) tuples; period_1: T_1 = 2 pi / omega_1 [s];
@@ -149,11 +195,60 @@ def histories_svg(histories: Sequence[tuple[str, float, Sequence[float], Sequenc
         for i, (label, speed, t, w) in enumerate(histories):
             st = styles[i % len(styles)]
             tt = [x / period_1 for x in t] if period_1 else list(t)
-            ax.plot(tt, w, color=st["color"], ls=st["ls"], lw=0.9,
-                    label=f"{label}: v = {speed:.2f} m/s ({speed * 3.6:.1f} km/h)")
+            ax.plot(
+                tt,
+                w,
+                color=st["color"],
+                ls=st["ls"],
+                lw=0.9,
+                label=f"{label}: v = {speed:.2f} m/s ({speed * 3.6:.1f} km/h)",
+            )
         ax.set_xlabel("$t/T_1$ [-]" if period_1 else "t [s]")
         ax.set_ylabel("$W_N = W(l/2,t)/W_{stat}$ [-]")
         ax.grid(True)
         ax.legend(loc="upper left", frameon=False)
+        fig.tight_layout(pad=0.4)
+        return _to_svg(fig)
+
+
+def range_sweep_svg(
+    speeds: Sequence[float],
+    daf: Sequence[float],
+    acc_max: Sequence[float],
+    acc_limit: float | None,
+    speed_range: tuple[float, float] | None,
+    peaks: Sequence[float] = (),
+) -> str:
+    """DAF and peak deck acceleration against speed over the checked range, with limit lines.
+
+    speeds [m/s]; daf [-]; acc_max [m/s^2]; acc_limit [m/s^2] (horizontal line, None: none);
+    speed_range (v_min, v_max) [m/s] shaded as the checked range; peaks: DAF peak speeds [m/s].
+    """
+    import matplotlib as mpl
+
+    plt = _pyplot()
+    with mpl.rc_context(_RC):
+        fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(FIG_WIDTH_IN, 3.9), sharex=True)
+        ax1.plot(speeds, daf, color="black", lw=1.1, label="moving masses")
+        ax2.plot(speeds, acc_max, color="black", lw=1.1, label="max |a| at midspan")
+        if acc_limit is not None:
+            ax2.axhline(
+                acc_limit, color="#b42318", ls="--", lw=0.9, label=f"limit {acc_limit:.2f} m/s²"
+            )
+        for v in peaks:
+            for ax in (ax1, ax2):
+                ax.axvline(v, color="#2166ac", ls=":", lw=0.8)
+        if speed_range is not None:
+            for ax in (ax1, ax2):
+                ax.axvspan(speed_range[0], speed_range[1], color="#dddddd", alpha=0.35, lw=0)
+        ax1.set_ylabel("DAF [-]")
+        ax2.set_ylabel("deck acceleration [m/s²]")
+        ax2.set_xlabel("speed v [m/s]")
+        ax2.set_xlim(min(speeds), max(speeds))
+        for ax in (ax1, ax2):
+            ax.grid(True)
+            ax.legend(loc="upper left", frameon=False)
+        top = ax1.secondary_xaxis("top", functions=(lambda v: v * 3.6, lambda k: k / 3.6))
+        top.set_xlabel("speed [km/h]")
         fig.tight_layout(pad=0.4)
         return _to_svg(fig)

@@ -10,8 +10,8 @@ missing resource.
 from __future__ import annotations
 
 import base64
-import functools
 import binascii
+import functools
 import os
 import tempfile
 import urllib.parse
@@ -60,7 +60,11 @@ def _environment():
         keep_trailing_newline=True,
     )
     env.filters.update(
-        sig=fm.fmt_sig, ms=fm.fmt_ms, kmh=fm.fmt_kmh, alpha=fm.fmt_alpha, daf=fm.fmt_daf,
+        sig=fm.fmt_sig,
+        ms=fm.fmt_ms,
+        kmh=fm.fmt_kmh,
+        alpha=fm.fmt_alpha,
+        daf=fm.fmt_daf,
         pct=fm.fmt_pct,
     )
     return env
@@ -82,8 +86,7 @@ def _make_fetcher_class():
         """WeasyPrint URL fetcher that serves ``data:`` URIs and refuses everything else."""
 
         def __init__(self) -> None:
-            super().__init__(allowed_protocols={"data"}, allow_redirects=False,
-                             fail_on_errors=True)
+            super().__init__(allowed_protocols={"data"}, allow_redirects=False, fail_on_errors=True)
 
         def fetch(self, url: str, headers: Any = None) -> Any:  # noqa: ARG002
             mime, data = decode_data_uri(url)
