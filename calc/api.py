@@ -546,11 +546,11 @@ def check_bridge(
                     ),
                 )
             )
-    checks, range_sweep = [], None
-    if do_confirm:
-        if progress is not None:
-            progress(1.0, "design checks over the speed range")
-        checks, range_sweep = run_checks(model, {**cf, "warnings": warnings}, confirmation, damping)
+    if do_confirm and progress is not None:
+        progress(1.0, "design checks over the speed range")
+    checks, range_sweep = run_checks(
+        model, {**cf, "warnings": warnings}, confirmation, damping, sweep=do_confirm
+    )
     st = cf.pop("static")
     verifications = [c for c in checks if not c.informative]
     return CheckResult(

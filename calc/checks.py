@@ -102,12 +102,19 @@ def _nearest_harmonic(v: float, v_res_by_j: dict[int, float]) -> tuple[int, floa
 
 
 def run_checks(
-    inp: BridgeInput, cf: dict[str, Any], confirmation: Any, damping: DampingInfo
+    inp: BridgeInput,
+    cf: dict[str, Any],
+    confirmation: Any,
+    damping: DampingInfo,
+    *,
+    sweep: bool = True,
 ) -> tuple[list[Check], RangeSweep | None]:
-    """All design checks; returns the check records and the range sweep (for the note's plots)."""
-    import numpy as np
+    """All design checks; returns the check records and the range sweep (for the note's plots).
 
-    import solver
+    With ``sweep=False`` only the closed-form checks are made (resonance in range from Eq. 26,
+    applicability); the verifications need the moving-mass sweep over the range.
+    """
+    import numpy as np
 
     rng = speed_range(inp)
     b, tr = inp.bridge, inp.train
@@ -119,55 +126,58 @@ def run_checks(
     if rng is None:
         return checks, None
     v_lo, v_hi = rng
+    peaks: list[SweepPeak] = []
+    if sweep:
+        import solver
 
-    # -- the range sweep: moving masses, enough modes for accelerations -------------------------
-    n_acc = max(inp.analysis.n_modes, en1991.modes_for_acceleration(cf["f_1"]))
-    n_acc = min(n_acc, 50)
-    width = 1.0 / (tr.n_axles + b.span / tr.spacing)  # relative width of a train resonance
-    n_pts = int(
-        min(MAX_RANGE_POINTS, max(60, RANGE_POINTS_PER_PEAK * math.log(v_hi / v_lo) / width))
-    )
-    speeds = np.geomspace(v_lo, v_hi, n_pts)
-    args = dict(
-        EI=b.EI,
-        rhoA=b.mass_per_length,
-        span=b.span,
-        n_axles=tr.n_axles,
-        spacing=tr.spacing,
-        axle_mass=tr.axle_mass,
-        damping=damping.zeta_mass,
-    )
-    sw = solver.sweep(**args, speeds=speeds, model="mass", n_modes=n_acc)
-    daf = np.asarray(sw.daf)
-    acc = np.asarray(sw.acc_max)
-    cmin = np.asarray(sw.contact_min)
-
-    peaks = []
-    for i in _peaks(speeds, daf):
-        j, ratio = _nearest_harmonic(float(speeds[i]), vres)
-        peaks.append(
-            SweepPeak(
-                speed=float(speeds[i]),
-                daf=float(daf[i]),
-                harmonic=j,
-                ratio_to_eq26=ratio,
-                acc_max=float(acc[i]),
-            )
+        # -- the range sweep: moving masses, enough modes for accelerations -------------------------
+        n_acc = max(inp.analysis.n_modes, en1991.modes_for_acceleration(cf["f_1"]))
+        n_acc = min(n_acc, 50)
+        width = 1.0 / (tr.n_axles + b.span / tr.spacing)  # relative width of a train resonance
+        n_pts = int(
+            min(MAX_RANGE_POINTS, max(60, RANGE_POINTS_PER_PEAK * math.log(v_hi / v_lo) / width))
         )
-    # refine the governing peak's speed and DAF (the grid may straddle it)
-    i_max = int(np.argmax(daf))
-    dv = speeds[min(i_max + 1, n_pts - 1)] - speeds[max(i_max - 1, 0)]
-    ref = solver.find_resonance(
-        **args,
-        v_min=max(v_lo, float(speeds[i_max]) - dv),
-        v_max=min(v_hi, float(speeds[i_max]) + dv),
-        model="mass",
-        n_modes=n_acc,
-        rtol=1e-3,
-    )
-    v_peak, daf_peak = float(ref.speed), float(ref.daf)
-    if daf_peak < daf[i_max]:
-        v_peak, daf_peak = float(speeds[i_max]), float(daf[i_max])
+        speeds = np.geomspace(v_lo, v_hi, n_pts)
+        args = dict(
+            EI=b.EI,
+            rhoA=b.mass_per_length,
+            span=b.span,
+            n_axles=tr.n_axles,
+            spacing=tr.spacing,
+            axle_mass=tr.axle_mass,
+            damping=damping.zeta_mass,
+        )
+        sw = solver.sweep(**args, speeds=speeds, model="mass", n_modes=n_acc)
+        daf = np.asarray(sw.daf)
+        acc = np.asarray(sw.acc_max)
+        cmin = np.asarray(sw.contact_min)
+
+        peaks = []
+        for i in _peaks(speeds, daf):
+            j, ratio = _nearest_harmonic(float(speeds[i]), vres)
+            peaks.append(
+                SweepPeak(
+                    speed=float(speeds[i]),
+                    daf=float(daf[i]),
+                    harmonic=j,
+                    ratio_to_eq26=ratio,
+                    acc_max=float(acc[i]),
+                )
+            )
+        # refine the governing peak's speed and DAF (the grid may straddle it)
+        i_max = int(np.argmax(daf))
+        dv = speeds[min(i_max + 1, n_pts - 1)] - speeds[max(i_max - 1, 0)]
+        ref = solver.find_resonance(
+            **args,
+            v_min=max(v_lo, float(speeds[i_max]) - dv),
+            v_max=min(v_hi, float(speeds[i_max]) + dv),
+            model="mass",
+            n_modes=n_acc,
+            rtol=1e-3,
+        )
+        v_peak, daf_peak = float(ref.speed), float(ref.daf)
+        if daf_peak < daf[i_max]:
+            v_peak, daf_peak = float(speeds[i_max]), float(daf[i_max])
 
     # -- 1. resonance in range -----------------------------------------------------------------
     res_speeds: dict[int, tuple[float, str]] = {}
@@ -213,6 +223,40 @@ def run_checks(
             note=note,
         )
     )
+
+    if not sweep:
+        # -- 6. applicability of Eq. (26) ----------------------------------------------------------
+        codes = {w.code for w in cf.get("warnings", [])}
+        outside = sorted(
+            codes
+            & {
+                "beta_range",
+                "spacing_range",
+                "train_short",
+                "few_masses",
+                "primary_cancelled",
+                "suspension_soft",
+            }
+        )
+        checks.append(
+            Check(
+                name="Applicability of Eq. (26)",
+                value=None,
+                limit=None,
+                unit="-",
+                utilisation=None,
+                passed=not outside,
+                informative=True,
+                reference="[AK2016] §4, Table 1",
+                note=(
+                    "inside the range the paper studied"
+                    if not outside
+                    else "outside the paper's range: " + ", ".join(outside) + " (see warnings)"
+                ),
+            )
+        )
+
+        return checks, None
 
     # -- 2. governing resonance ----------------------------------------------------------------
     j_sw, ratio_sw = _nearest_harmonic(v_peak, vres)
