@@ -28,7 +28,7 @@ interpolant through (w_mid, dw_mid/dt), so sampling does not limit its accuracy.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -115,7 +115,11 @@ class SweepResult:
 
 @dataclass(frozen=True)
 class ResonanceResult:
-    """Speed of maximum DAF in [v_min, v_max] (m/s), its DAF, and every speed evaluated."""
+    """Speed of maximum DAF in [v_min, v_max] (m/s), its DAF, and the speeds evaluated.
+
+    grid_speeds/grid_daf: refinement evaluations (full accuracy), sorted by speed;
+    coarse_speeds/coarse_daf: the coarse grid (half steps_per_period).
+    """
 
     speed: float
     daf: float
@@ -302,6 +306,13 @@ def _sweep_setup(s, speeds):
     arr = _speeds_array(speeds)
     s.check_steps(float(arr.min()))
     flat = np.ascontiguousarray(arr.ravel())
+    if flat.size == 1:
+        d = np.empty(1)
+        d2 = np.empty((1, 1))
+        res = _k.run(s.code, s.n, s.N, s.span, s.rhoA, s.omega, s.zeta, s.mass, s.g, flat[0],
+                     s.spacing, s.ks, s.cs, s.h_target(), 0.0, False, d, d, d, d2, d2)
+        one = [np.array([res[i]]).reshape(arr.shape) for i in range(3)]
+        return arr, one[0], one[1], one[2]
     wmax, amax, cmin = _k.run_batch(s.code, s.n, s.N, s.span, s.rhoA, s.omega, s.zeta, s.mass,
                                     s.g, flat, s.spacing, s.ks, s.cs, float(s.spp), s.omega_top)
     return arr, wmax.reshape(arr.shape), amax.reshape(arr.shape), cmin.reshape(arr.shape)
@@ -348,9 +359,11 @@ def find_resonance(*, EI, rhoA, span, n_axles, spacing, axle_mass, v_min, v_max,
     grid of ``n_grid`` speeds (default: step in ln v of min(0.03, 0.5/(N + l/l_m)), about a third
     of the width ~1.5/(N + l/l_m) of a train resonance peak, at least 9 points); the
     ``n_candidates`` best local maxima of the grid whose DAF is >= ``candidate_ratio`` times the
-    best are each refined by nested grids of 12 speeds inside their bracket [v_(i-1), v_(i+1)]
+    best are each refined by nested grids of 11 speeds inside their bracket [v_(i-1), v_(i+1)]
     until the grid spacing is below rtol*v, then a parabola through the best point and its two
-    neighbours gives the speed (kept only if it is inside the bracket and not worse).  The refined candidate with the
+    neighbours gives the speed (kept only if it is inside the bracket and not worse).  The
+    coarse grid runs at half the steps_per_period (min 8; it only ranks the grid points, DAF
+    error < 1e-3); every refined DAF and the returned one use the full steps_per_period.  The refined candidate with the
     highest DAF wins, so a narrow peak missed by the coarse sampling cannot lock the search onto
     a lower local peak.  All grids run batched (parallel).
 
@@ -373,75 +386,65 @@ def find_resonance(*, EI, rhoA, span, n_axles, spacing, axle_mass, v_min, v_max,
     n_grid = _int_range("n_grid", n_grid, 3)
     s.check_steps(v_min)
 
-    def evaluate(v):
-        _, wmax, _, _ = _sweep_setup(s, v)
-        return wmax / s.w_stat
+    s_coarse = replace(s, spp=max(8, s.spp // 2))
 
+    def evaluate(v, setup=s):
+        _, wmax, _, _ = _sweep_setup(setup, v)
+        return wmax / setup.w_stat
+
+    # coarse grid at half the time steps: it only has to rank the grid points
     vc = np.geomspace(v_min, v_max, n_grid)
-    dc = evaluate(vc)
-    all_v = [vc]
-    all_d = [dc]
-    # local maxima of the coarse grid (plateaus/ends included), best first
+    dc = evaluate(vc, s_coarse)
+    # local maxima of the coarse grid (ends included), best first
     idx = [i for i in range(n_grid)
            if (i == 0 or dc[i] >= dc[i - 1]) and (i == n_grid - 1 or dc[i] >= dc[i + 1])]
     idx.sort(key=lambda i: -dc[i])
     idx = [i for i in idx[:n_candidates] if dc[i] >= candidate_ratio * dc[idx[0]]]
-    # refine every candidate bracket simultaneously (one batched call per level)
-    brackets = [(vc[max(i - 1, 0)], vc[min(i + 1, n_grid - 1)], vc[i], dc[i]) for i in idx]
-    n_inner = 12
-    while True:
-        if all(0.5 * (b - a) <= rtol * vb for a, b, vb, _ in brackets):
-            break
-        grids = [np.linspace(a, b, n_inner + 2)[1:-1] for a, b, _, _ in brackets]
+    brackets = [(vc[max(i - 1, 0)], vc[min(i + 1, n_grid - 1)]) for i in idx]
+    n_inner = 11  # odd: the first level re-evaluates the coarse best point at full accuracy
+    all_v, all_d = [], []
+    finals = []
+    while brackets:
+        grids = [np.linspace(a, b, n_inner + 2)[1:-1] for a, b in brackets]
         d_all = evaluate(np.concatenate(grids))
         all_v.append(np.concatenate(grids))
         all_d.append(d_all)
         new = []
-        for j, (a, b, vb, db) in enumerate(brackets):
-            g = grids[j]
+        for j, (a, b) in enumerate(brackets):
+            xs = np.concatenate(([a], grids[j], [b]))
             d = d_all[j * n_inner:(j + 1) * n_inner]
-            xs = np.concatenate(([a], g, [b]))
-            # endpoint DAFs: known best point vb may coincide with a, b or be inside
-            ds = np.concatenate(([-np.inf], d, [-np.inf]))
-            for pos in (0, n_inner + 1):
-                if np.isclose(xs[pos], vb, rtol=1e-14, atol=0.0):
-                    ds[pos] = db
-            k = int(np.argmax(ds))
-            if ds[k] < db:  # best point not on this grid (cannot happen unless ties); keep it
-                k = int(np.argmin(np.abs(xs - vb)))
-                ds[k] = db
-            lo = xs[max(k - 1, 0)]
-            hi = xs[min(k + 1, n_inner + 1)]
-            new.append((lo, hi, xs[k], ds[k]))
+            k = int(np.argmax(d)) + 1
+            spacing_ = xs[2] - xs[1]
+            if spacing_ <= rtol * xs[k]:
+                finals.append((xs[k - 1], xs[k + 1], xs[k], float(d[k - 1])))
+            else:
+                new.append((xs[k - 1], xs[k + 1]))
         brackets = new
-    # parabolic polish: the best grid point and its neighbours among all evaluations
     V, first = np.unique(np.concatenate(all_v), return_index=True)
     D = np.concatenate(all_d)[first]
     best_v, best_d = None, -np.inf
-    for a, b, vb, db in brackets:
+    for a, b, vb, db in finals:
         sel = (V >= a * (1 - 1e-12)) & (V <= b * (1 + 1e-12))
         vs, ds_ = V[sel], D[sel]
-        order = np.argsort(vs)
-        vs, ds_ = vs[order], ds_[order]
         v_star, d_star = vb, db
-        if vs.size >= 3:
-            k = int(np.argmax(ds_))
-            if 0 < k < vs.size - 1:
-                x0, x1, x2 = vs[k - 1], vs[k], vs[k + 1]
-                y0, y1, y2 = ds_[k - 1], ds_[k], ds_[k + 1]
-                den = (x0 - x1) * (x0 - x2) * (x1 - x2)
-                A = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / den
-                B = (x2 * x2 * (y0 - y1) + x1 * x1 * (y2 - y0) + x0 * x0 * (y1 - y2)) / den
-                if A < 0:
-                    xv = -B / (2 * A)
-                    if x0 <= xv <= x2:
-                        v_star = float(xv)
-                        d_star = float(evaluate(np.array([xv]))[0])
-                        V = np.append(V, xv)
-                        D = np.append(D, d_star)
-                        if d_star < db:
-                            v_star, d_star = vb, db
+        k = int(np.argmax(ds_))
+        if vs.size >= 3 and 0 < k < vs.size - 1:
+            x0, x1, x2 = vs[k - 1], vs[k], vs[k + 1]
+            y0, y1, y2 = ds_[k - 1], ds_[k], ds_[k + 1]
+            den = (x0 - x1) * (x0 - x2) * (x1 - x2)
+            A = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / den
+            B = (x2 * x2 * (y0 - y1) + x1 * x1 * (y2 - y0) + x0 * x0 * (y1 - y2)) / den
+            if A < 0:
+                xv = -B / (2 * A)
+                if x0 < xv < x2:
+                    dv = float(evaluate(np.array([xv]))[0])
+                    V = np.append(V, xv)
+                    D = np.append(D, dv)
+                    if dv >= db:
+                        v_star, d_star = float(xv), dv
         if d_star > best_d:
             best_v, best_d = v_star, d_star
-    return ResonanceResult(speed=float(best_v), daf=float(best_d), grid_speeds=V, grid_daf=D,
-                           coarse_speeds=vc, coarse_daf=dc, n_evaluations=int(V.size))
+    order = np.argsort(V)
+    return ResonanceResult(speed=float(best_v), daf=float(best_d), grid_speeds=V[order],
+                           grid_daf=D[order], coarse_speeds=vc, coarse_daf=dc,
+                           n_evaluations=int(V.size + vc.size))
