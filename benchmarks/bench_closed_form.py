@@ -24,14 +24,21 @@ IMPORT_RUNS = 5
 
 def import_time_ms() -> list[float]:
     """Wall time of `import calc` measured inside fresh interpreters (excludes start-up)."""
-    code = ("import time; t = time.perf_counter(); import calc; "
-            "print((time.perf_counter() - t) * 1e3)")
+    code = (
+        "import time; t = time.perf_counter(); import calc; print((time.perf_counter() - t) * 1e3)"
+    )
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(REPO), env.get("PYTHONPATH")]))
     out = []
     for _ in range(IMPORT_RUNS):
-        r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                           env=env, cwd=REPO, check=True)
+        r = subprocess.run(
+            [sys.executable, "-c", code],
+            capture_output=True,
+            text=True,
+            env=env,
+            cwd=REPO,
+            check=True,
+        )
         out.append(float(r.stdout.strip()))
     return out
 
@@ -50,8 +57,10 @@ def per_call_ms(fn, min_calls: int = 50, min_seconds: float = 1.0) -> tuple[floa
 
 def main() -> int:
     imp = import_time_ms()
-    print(f"import calc (fresh interpreter, median of {IMPORT_RUNS}): "
-          f"{statistics.median(imp):.1f} ms  (runs: {', '.join(f'{x:.1f}' for x in imp)})")
+    print(
+        f"import calc (fresh interpreter, median of {IMPORT_RUNS}): "
+        f"{statistics.median(imp):.1f} ms  (runs: {', '.join(f'{x:.1f}' for x in imp)})"
+    )
 
     from calc import check_bridge, load_input
     from calc.resources import default_example

@@ -20,7 +20,9 @@ from typing import Any
 _NUM = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 _ATOM = r"[A-Za-z_\u00b0\u00b5\u03bc\u03a9]+"
 _POW = r"(?:\s*(?:\^|\*\*)\s*[-+]?\d+(?:\.\d+)?)?"
-_FACTOR = rf"(?:{_ATOM}{_POW}|\(\s*{_ATOM}{_POW}(?:\s*[*/]\s*{_ATOM}{_POW}|\s+{_ATOM}{_POW})*\s*\){_POW})"
+_FACTOR = (
+    rf"(?:{_ATOM}{_POW}|\(\s*{_ATOM}{_POW}(?:\s*[*/]\s*{_ATOM}{_POW}|\s+{_ATOM}{_POW})*\s*\){_POW})"
+)
 _QUANTITY = re.compile(rf"\s*{_NUM}\s*{_FACTOR}(?:\s*[*/]\s*{_FACTOR}|\s+{_FACTOR})*\s*")
 
 
@@ -56,9 +58,7 @@ def to_si(value: Any, kind: str) -> float:
         try:
             return float(value)
         except OverflowError:  # an integer literal beyond the float range
-            raise ValueError(
-                "the integer is beyond the range of a float (about 1.8e308)"
-            ) from None
+            raise ValueError("the integer is beyond the range of a float (about 1.8e308)") from None
     if not isinstance(value, str):
         raise ValueError(
             f"expected a number or a {kind.replace('_', ' ')} such as '{example}',"
@@ -70,9 +70,7 @@ def to_si(value: Any, kind: str) -> float:
     except ValueError:
         pass
     if not _QUANTITY.fullmatch(text):
-        raise ValueError(
-            f"'{value}' is not a number or a quantity with a unit (e.g. '{example}')"
-        )
+        raise ValueError(f"'{value}' is not a number or a quantity with a unit (e.g. '{example}')")
     ureg = _registry()
     try:
         q = ureg.Quantity(text)

@@ -52,13 +52,25 @@ BAD = [
     ("nan-span", sub("span: 20", "span: .nan"), "bridge.span", ["finite"]),
     ("nan-spacing", sub("spacing: 6", "spacing: .NaN"), "train.spacing", ["finite"]),
     ("inf-EI", sub("EI: 1.0e+10", "EI: .inf"), "bridge.EI", ["finite"]),
-    ("neg-inf-rhoA", sub("mass_per_length: 10000", "mass_per_length: -.inf"),
-     "bridge.mass_per_length", ["finite"]),
+    (
+        "neg-inf-rhoA",
+        sub("mass_per_length: 10000", "mass_per_length: -.inf"),
+        "bridge.mass_per_length",
+        ["finite"],
+    ),
     ("string-abc", sub("span: 20", "span: abc"), "bridge.span", ["not a number"]),
-    ("string-parsecs", sub("span: 20", 'span: "12 parsecs/fortnight?"'), "bridge.span",
-     ["not a number"]),
-    ("string-parsecs-speed", BASE + 'line:\n  max_speed: "12 parsecs/fortnight?"\n',
-     "line.max_speed", ["not a number"]),
+    (
+        "string-parsecs",
+        sub("span: 20", 'span: "12 parsecs/fortnight?"'),
+        "bridge.span",
+        ["not a number"],
+    ),
+    (
+        "string-parsecs-speed",
+        BASE + 'line:\n  max_speed: "12 parsecs/fortnight?"\n',
+        "line.max_speed",
+        ["not a number"],
+    ),
     ("string-n-modes", BASE + "analysis:\n  n_modes: three\n", "analysis.n_modes", ["integer"]),
     ("wrong-unit-span", sub("span: 20", "span: 20 kg"), "bridge.span", ["length"]),
     ("wrong-unit-EI", sub("EI: 1.0e+10", "EI: 15 t/m"), "bridge.EI", ["flexural rigidity"]),
@@ -68,17 +80,29 @@ BAD = [
     ("missing-n-axles", sub("  n_axles: 15\n", ""), "train.n_axles", ["missing"]),
     ("missing-train", BASE.split("train:")[0], "train", ["missing"]),
     ("missing-bridge", "train:" + BASE.split("train:")[1], "bridge", ["missing"]),
-    ("unknown-spaceing", sub("spacing: 6", "spaceing: 6"), "train.spaceing",
-     ["unknown key 'spaceing'", "did you mean 'spacing'"]),
+    (
+        "unknown-spaceing",
+        sub("spacing: 6", "spaceing: 6"),
+        "train.spaceing",
+        ["unknown key 'spaceing'", "did you mean 'spacing'"],
+    ),
     ("unknown-root-key", BASE + "bogus: 1\n", "bogus", ["unknown key 'bogus'"]),
     ("unknown-bridg", sub("bridge:", "bridg:"), "bridg", ["did you mean 'bridge'"]),
-    ("duplicate-key", sub("span: 20\n", "span: 20\n  span: 30\n"), None,
-     ["duplicate key 'span'", "line 3"]),
+    (
+        "duplicate-key",
+        sub("span: 20\n", "span: 20\n  span: 30\n"),
+        None,
+        ["duplicate key 'span'", "line 3"],
+    ),
     ("duplicate-section", BASE + "train:\n  n_axles: 3\n", None, ["duplicate key 'train'"]),
     ("not-mapping-list", "- 1\n- 2\n", None, ["list", "mapping"]),
     ("not-mapping-scalar", "hello\n", None, ["str", "mapping"]),
-    ("section-not-mapping", sub("bridge:\n  span: 20\n  EI: 1.0e+10\n  mass_per_length: 10000\n",
-                                "bridge: 5\n"), "bridge", ["valid"]),
+    (
+        "section-not-mapping",
+        sub("bridge:\n  span: 20\n  EI: 1.0e+10\n  mass_per_length: 10000\n", "bridge: 5\n"),
+        "bridge",
+        ["valid"],
+    ),
     ("billion-laughs", _BOMB, None, ["anchor"]),
     ("alias", BASE + "report:\n  title: *t\n", None, ["alias"]),
     ("too-large", "#" * (MAX_INPUT_BYTES + 1) + "\n" + BASE, None, ["limit"]),
@@ -87,14 +111,22 @@ BAD = [
     ("not-utf8", b"bridge:\n  span: \xff\xfe\n", None, ["UTF-8"]),
     ("missing-file", "<missing>", None, ["no such file"]),
     ("directory", "<dir>", None, ["not a regular file"]),
-    ("n-axles-above-cap", sub("n_axles: 15", f"n_axles: {MAX_AXLES + 1}"), "train.n_axles",
-     [str(MAX_AXLES)]),
+    (
+        "n-axles-above-cap",
+        sub("n_axles: 15", f"n_axles: {MAX_AXLES + 1}"),
+        "train.n_axles",
+        [str(MAX_AXLES)],
+    ),
     ("n-axles-zero", sub("n_axles: 15", "n_axles: 0"), "train.n_axles", ["1"]),
     ("n-axles-float", sub("n_axles: 15", "n_axles: 2.5"), "train.n_axles", ["integer"]),
     ("n-axles-string", sub("n_axles: 15", 'n_axles: "15"'), "train.n_axles", ["integer"]),
     ("n-axles-bool", sub("n_axles: 15", "n_axles: true"), "train.n_axles", ["integer"]),
-    ("support-fixed", sub("span: 20\n", "span: 20\n  support: fixed\n"), "bridge.support",
-     ["not supported"]),
+    (
+        "support-fixed",
+        sub("span: 20\n", "span: 20\n  support: fixed\n"),
+        "bridge.support",
+        ["not supported"],
+    ),
     ("bool-span", sub("span: 20", "span: true"), "bridge.span", ["number"]),
     ("bool-axle-mass", sub("axle_mass: 20000", "axle_mass: yes"), "train.axle_mass", ["number"]),
     ("n-modes-0", BASE + "analysis:\n  n_modes: 0\n", "analysis.n_modes", ["1"]),
@@ -108,8 +140,14 @@ BAD_IDS = [c[0] for c in BAD]
 
 # Valid field by field, but the combination overflows the closed form (omega_1 = inf).
 OVERFLOW = [
-    ("overflow-omega", sub("EI: 1.0e+10", "EI: 1.0e+300").replace(
-        "mass_per_length: 10000", "mass_per_length: 1.0e-300"), "bridge", []),
+    (
+        "overflow-omega",
+        sub("EI: 1.0e+10", "EI: 1.0e+300").replace(
+            "mass_per_length: 10000", "mass_per_length: 1.0e-300"
+        ),
+        "bridge",
+        [],
+    ),
     ("overflow-tiny-span", sub("span: 20", "span: 1.0e-300"), "bridge.span", []),
 ]
 OVERFLOW_REASON = (
@@ -175,17 +213,32 @@ def test_bad_input_in_process(tmp_path, monkeypatch, capsys, case_id, content, p
 
 
 @pytest.mark.xfail(strict=True, reason=OVERFLOW_REASON)
-@pytest.mark.parametrize(("case_id", "content", "path", "words"), OVERFLOW,
-                         ids=[c[0] for c in OVERFLOW])
-def test_bad_input_overflow_in_process(tmp_path, monkeypatch, capsys, case_id, content, path,
-                                       words):
+@pytest.mark.parametrize(
+    ("case_id", "content", "path", "words"), OVERFLOW, ids=[c[0] for c in OVERFLOW]
+)
+def test_bad_input_overflow_in_process(
+    tmp_path, monkeypatch, capsys, case_id, content, path, words
+):
     _run_main(tmp_path, monkeypatch, capsys, content, case_id, path, words, False)
 
 
-SUBPROCESS_IDS = ["negative-span", "nan-span", "string-parsecs", "wrong-unit-span",
-                  "unknown-spaceing", "duplicate-key", "billion-laughs", "too-large", "binary",
-                  "missing-file", "directory", "n-axles-above-cap", "huge-int-literal",
-                  "deep-nesting", "not-mapping-list"]
+SUBPROCESS_IDS = [
+    "negative-span",
+    "nan-span",
+    "string-parsecs",
+    "wrong-unit-span",
+    "unknown-spaceing",
+    "duplicate-key",
+    "billion-laughs",
+    "too-large",
+    "binary",
+    "missing-file",
+    "directory",
+    "n-axles-above-cap",
+    "huge-int-literal",
+    "deep-nesting",
+    "not-mapping-list",
+]
 SUBPROCESS = [c for c in BAD if c[0] in SUBPROCESS_IDS]
 
 
@@ -203,15 +256,17 @@ def _run_sub(run_cli, tmp_path, content, case_id, path, words):
     assert not (work / "note.pdf").exists()
 
 
-@pytest.mark.parametrize(("case_id", "content", "path", "words"), SUBPROCESS,
-                         ids=[c[0] for c in SUBPROCESS])
+@pytest.mark.parametrize(
+    ("case_id", "content", "path", "words"), SUBPROCESS, ids=[c[0] for c in SUBPROCESS]
+)
 def test_bad_input_subprocess(run_cli, tmp_path, case_id, content, path, words):
     _run_sub(run_cli, tmp_path, content, case_id, path, words)
 
 
 @pytest.mark.xfail(strict=True, reason=OVERFLOW_REASON)
-@pytest.mark.parametrize(("case_id", "content", "path", "words"), OVERFLOW,
-                         ids=[c[0] for c in OVERFLOW])
+@pytest.mark.parametrize(
+    ("case_id", "content", "path", "words"), OVERFLOW, ids=[c[0] for c in OVERFLOW]
+)
 def test_bad_input_overflow_subprocess(run_cli, tmp_path, case_id, content, path, words):
     _run_sub(run_cli, tmp_path, content, case_id, path, words)
 
@@ -250,8 +305,14 @@ def test_bad_usage_exit_2(run_cli, tmp_path, argv):
 
 def test_output_directory_missing_exit_2(repo, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
-    code = main([str(repo / "examples" / "default.yaml"), "--no-confirm", "-o",
-                 str(tmp_path / "nodir" / "note.pdf")])
+    code = main(
+        [
+            str(repo / "examples" / "default.yaml"),
+            "--no-confirm",
+            "-o",
+            str(tmp_path / "nodir" / "note.pdf"),
+        ]
+    )
     assert code == 2
     assert len(capsys.readouterr().err.splitlines()) == 1
     assert os.listdir(tmp_path) == []
@@ -276,8 +337,7 @@ def test_version(run_cli, tmp_path):
 # JSON round trip
 
 
-@pytest.mark.parametrize("fname", ["table1_N15_lm06_b015.yaml", "table1_N25_lm03_b020.yaml",
-                                   None])
+@pytest.mark.parametrize("fname", ["table1_N15_lm06_b015.yaml", "table1_N25_lm03_b020.yaml", None])
 def test_json_round_trip(run_cli, repo, tmp_path, fname):
     src = repo / "examples" / fname if fname else default_example()
     args = ([str(src)] if fname else []) + ["--json", "--no-confirm"]
@@ -351,10 +411,13 @@ def test_init_to_stdout_validates(tmp_path, capsys):
 
 
 def test_import_calc_is_light(repo):
-    code = ("import calc, sys; print(sorted(m for m in ('scipy','numba','matplotlib',"
-            "'weasyprint','pint') if m in sys.modules))")
+    code = (
+        "import calc, sys; print(sorted(m for m in ('scipy','numba','matplotlib',"
+        "'weasyprint','pint') if m in sys.modules))"
+    )
     env = dict(os.environ, PYTHONPATH=str(repo))
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
-                       cwd=repo, timeout=60)
+    r = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, env=env, cwd=repo, timeout=60
+    )
     assert r.returncode == 0, r.stderr
     assert r.stdout.strip() == "[]"

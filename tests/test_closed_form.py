@@ -64,8 +64,12 @@ def _omega_1(l, EI, rhoA):
     return (math.pi / l) ** 2 * math.sqrt(EI / rhoA)  # [AK2016] §3, omega_i with i = 1
 
 
-CLOSED_FORM_FILES = ["default.yaml", "table1_N15_lm03_b010.yaml", "table1_N15_lm06_b020.yaml",
-                     "table1_N25_lm03_b015.yaml"]
+CLOSED_FORM_FILES = [
+    "default.yaml",
+    "table1_N15_lm03_b010.yaml",
+    "table1_N15_lm06_b020.yaml",
+    "table1_N25_lm03_b015.yaml",
+]
 
 
 @pytest.mark.parametrize("fname", CLOSED_FORM_FILES)
@@ -102,7 +106,11 @@ def test_closed_form_against_independent_formulas(repo, fname):
 # f_1 as documented in the example files' comments (rounded there to 3 significant digits).
 @pytest.mark.parametrize(
     ("fname", "f1_doc"),
-    [("default.yaml", 3.97), ("table1_N15_lm03_b010.yaml", 3.93), ("table1_N25_lm03_b020.yaml", 3.93)],
+    [
+        ("default.yaml", 3.97),
+        ("table1_N15_lm03_b010.yaml", 3.93),
+        ("table1_N25_lm03_b020.yaml", 3.93),
+    ],
 )
 def test_f1_matches_example_comment(repo, fname, f1_doc):
     res = check_bridge(repo / "examples" / fname, confirm=False)
@@ -169,7 +177,7 @@ def test_alpha_mean(beta, l, lm, expected):
         (2, 1.25, 0.0),  # (2i-1)/(2j) with i = 3, j = 2
         (1, 1.0, 1.0),
         (2, 1.5, 1.0),
-        (1, 0.3 ** -1, abs(math.cos(math.pi / 0.3))),  # 0.5
+        (1, 0.3**-1, abs(math.cos(math.pi / 0.3))),  # 0.5
         (1, 0.5, 0.0),  # |cos| is 0 here too, but it is not a cancellation (K = 1), see below
     ],
 )

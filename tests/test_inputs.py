@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 
+import pydantic
 import pytest
 import yaml
 
@@ -41,8 +42,9 @@ CONVERSIONS = [
 ]
 
 
-@pytest.mark.parametrize(("value", "kind", "si", "source"), CONVERSIONS,
-                         ids=[c[0] for c in CONVERSIONS])
+@pytest.mark.parametrize(
+    ("value", "kind", "si", "source"), CONVERSIONS, ids=[c[0] for c in CONVERSIONS]
+)
 def test_to_si(value, kind, si, source):
     assert to_si(value, kind) == pytest.approx(si, rel=1e-12)
 
@@ -51,9 +53,18 @@ def test_350_kmh_is_97_222():
     assert round(to_si("350 km/h", "speed"), 3) == 97.222
 
 
-@pytest.mark.parametrize(("value", "kind"), [(25, "length"), (25.0, "length"), (2.4e10,
-                         "flexural_rigidity"), (17000, "mass"), ("25", "length"),
-                         ("2.4e10", "flexural_rigidity"), (" 13.14 ", "length")])
+@pytest.mark.parametrize(
+    ("value", "kind"),
+    [
+        (25, "length"),
+        (25.0, "length"),
+        (2.4e10, "flexural_rigidity"),
+        (17000, "mass"),
+        ("25", "length"),
+        ("2.4e10", "flexural_rigidity"),
+        (" 13.14 ", "length"),
+    ],
+)
 def test_numbers_pass_through_as_si(value, kind):
     assert to_si(value, kind) == float(value)
 
@@ -121,7 +132,7 @@ def test_defaults(valid_input):
 
 def test_input_is_frozen(valid_input):
     inp = validate_input(valid_input)
-    with pytest.raises(Exception):
+    with pytest.raises(pydantic.ValidationError, match="frozen"):
         inp.bridge.span = 1.0  # type: ignore[misc]
 
 
@@ -143,9 +154,22 @@ def test_input_is_frozen(valid_input):
         ("a: 1" + "0" * 5000 + "\n", ["invalid YAML"]),
         ("!!python/object:os.system {}\n", ["invalid YAML"]),
     ],
-    ids=["dup-root", "dup-nested", "anchor", "alias", "list", "scalar-str", "scalar-int",
-         "empty", "comment-only", "unclosed", "two-documents", "deep-nesting", "huge-int",
-         "python-tag"],
+    ids=[
+        "dup-root",
+        "dup-nested",
+        "anchor",
+        "alias",
+        "list",
+        "scalar-str",
+        "scalar-int",
+        "empty",
+        "comment-only",
+        "unclosed",
+        "two-documents",
+        "deep-nesting",
+        "huge-int",
+        "python-tag",
+    ],
 )
 def test_parse_yaml_rejects(text, words):
     with pytest.raises(InputError) as exc:
@@ -174,10 +198,12 @@ def test_plain_pyyaml_would_keep_last_duplicate():
 @pytest.mark.parametrize(
     ("mutate", "path", "words"),
     [
-        (lambda d: d["train"].update(spaceing=d["train"].pop("spacing")), "train.spaceing",
-         ["did you mean 'spacing'"]),
-        (lambda d: d["bridge"].update(EI=None) or d["bridge"].pop("EI"), "bridge.EI",
-         ["missing"]),
+        (
+            lambda d: d["train"].update(spaceing=d["train"].pop("spacing")),
+            "train.spaceing",
+            ["did you mean 'spacing'"],
+        ),
+        (lambda d: d["bridge"].update(EI=None) or d["bridge"].pop("EI"), "bridge.EI", ["missing"]),
         (lambda d: d.pop("train"), "train", ["missing"]),
         (lambda d: d.update(bridg=d.pop("bridge")), "bridg", ["did you mean 'bridge'"]),
         (lambda d: d["bridge"].update(span=-20.0), "bridge.span", ["> 0"]),
@@ -190,8 +216,21 @@ def test_plain_pyyaml_would_keep_last_duplicate():
         (lambda d: d["train"].update(n_axles=True), "train.n_axles", ["integer"]),
         (lambda d: d["bridge"].update(support="fixed"), "bridge.support", ["not supported"]),
     ],
-    ids=["typo-spacing", "missing-EI", "missing-train", "typo-bridge", "negative", "zero",
-         "nan", "inf", "wrong-dim", "n-float", "n-string", "n-bool", "support-fixed"],
+    ids=[
+        "typo-spacing",
+        "missing-EI",
+        "missing-train",
+        "typo-bridge",
+        "negative",
+        "zero",
+        "nan",
+        "inf",
+        "wrong-dim",
+        "n-float",
+        "n-string",
+        "n-bool",
+        "support-fixed",
+    ],
 )
 def test_validate_input_messages(valid_input, mutate, path, words):
     mutate(valid_input)
@@ -213,8 +252,12 @@ def test_file_size_limit(tmp_path):
 
 @pytest.mark.parametrize(
     ("content", "words"),
-    [(b"\x00\x01\x02bridge", ["binary"]), (b"\xff\xfe\xfa\n", ["UTF-8"]), (b"", ["empty"]),
-     (b"  \n\n", ["empty"])],
+    [
+        (b"\x00\x01\x02bridge", ["binary"]),
+        (b"\xff\xfe\xfa\n", ["UTF-8"]),
+        (b"", ["empty"]),
+        (b"  \n\n", ["empty"]),
+    ],
     ids=["nul-bytes", "not-utf8", "empty", "whitespace"],
 )
 def test_load_input_bad_files(tmp_path, content, words):

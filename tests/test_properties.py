@@ -16,8 +16,7 @@ from calc import check_bridge
 from calc import equations as eq
 from calc.static import static_max
 
-SETTINGS = settings(max_examples=60, deadline=None,
-                    suppress_health_check=[HealthCheck.too_slow])
+SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
 @st.composite

@@ -54,12 +54,19 @@ HAND = [
     (1, 0.3, 1, (0.5,), None, None),
 ]
 HAND_DEFLECTION = {  # the sums written out above, to check g() and the table against each other
-    0.3: 2.136, 0.6: 1.136, 0.4: 1.592, 0.5: 1.375, 0.25: 2.5625, 0.2: 3.176, 1.0: 1.0,
+    0.3: 2.136,
+    0.6: 1.136,
+    0.4: 1.592,
+    0.5: 1.375,
+    0.25: 2.5625,
+    0.2: 3.176,
+    1.0: 1.0,
 }
 
 
-@pytest.mark.parametrize(("N", "d", "k", "pos", "k2", "pos2"), HAND,
-                         ids=[f"N{r[0]}-d{r[1]}" for r in HAND])
+@pytest.mark.parametrize(
+    ("N", "d", "k", "pos", "k2", "pos2"), HAND, ids=[f"N{r[0]}-d{r[1]}" for r in HAND]
+)
 def test_k_hand_derived(N, d, k, pos, k2, pos2):
     st = static_max(N, d)
     f = sum(g(u) for u in pos)
@@ -114,9 +121,25 @@ def _brute_force(N: int, d: float, h: float) -> tuple[float, int, dict[int, floa
     return float(total[i]), int(count[i]), best_by_count
 
 
-BRUTE = [(15, 0.3), (15, 0.6), (25, 0.3), (15, 0.5), (15, 0.25), (15, 0.2), (10, 0.15),
-         (15, 0.35), (15, 0.45), (15, 0.7), (15, 0.9), (15, 1.2), (4, 0.1), (2, 0.3), (1, 0.5),
-         (30, 0.12), (8, 0.33)]
+BRUTE = [
+    (15, 0.3),
+    (15, 0.6),
+    (25, 0.3),
+    (15, 0.5),
+    (15, 0.25),
+    (15, 0.2),
+    (10, 0.15),
+    (15, 0.35),
+    (15, 0.45),
+    (15, 0.7),
+    (15, 0.9),
+    (15, 1.2),
+    (4, 0.1),
+    (2, 0.3),
+    (1, 0.5),
+    (30, 0.12),
+    (8, 0.33),
+]
 
 
 @pytest.mark.parametrize(("N", "d"), BRUTE, ids=[f"N{n}-d{d}" for n, d in BRUTE])
@@ -139,8 +162,18 @@ def test_k_against_brute_force_grid(N, d):
     assert 1 <= st.k <= N
 
 
-@pytest.mark.parametrize(("N", "d"), [(0, 0.3), (-1, 0.3), (15, 0.0), (15, -0.3),
-                                      (15, float("nan")), (15, float("inf")), (2.5, 0.3)])
+@pytest.mark.parametrize(
+    ("N", "d"),
+    [
+        (0, 0.3),
+        (-1, 0.3),
+        (15, 0.0),
+        (15, -0.3),
+        (15, float("nan")),
+        (15, float("inf")),
+        (2.5, 0.3),
+    ],
+)
 def test_static_max_rejects_bad_arguments(N, d):
     with pytest.raises(ValueError):
         static_max(N, d)
