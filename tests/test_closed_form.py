@@ -229,3 +229,28 @@ def test_primary_not_cancelled_at_l_over_lm_0p5(valid_input):
 def test_equations_reject_bad_arguments(fn, args):
     with pytest.raises(ValueError):
         fn(*args)
+
+
+# REFERENCES.md "Resonance cancellation": the j-th resonance is suppressed at
+# l/l_m = (2i - 1)/(2j) for i >= 2; i = 1 (l/l_m = 1/(2j), K_j = 1) is not a cancellation.
+CANCELLED = [
+    # (l/l_m, {j: suppressed?})
+    (1.5, {1: True, 2: False, 3: True}),  # j=1: i=2; j=3: 4.5 pi -> (2i-1)/6 = 1.5, i=5
+    (2.5, {1: True, 2: False, 3: True}),  # j=1: i=3; j=3: 7.5 pi, i=8
+    (0.5, {1: False, 2: False, 3: True}),  # j=1: i=1 (not); j=3: (2i-1)/6 = 0.5 -> i=2
+    (0.25, {1: False, 2: False, 3: False}),  # j=2: (2i-1)/4 = 0.25 -> i=1 (not)
+    (0.75, {1: False, 2: True, 3: False}),  # j=2: i=2
+    (1.0, {1: False, 2: False, 3: False}),  # |cos(pi j)| = 1
+    (1.25, {1: False, 2: True, 3: False}),  # j=2: i=3
+]
+
+
+@pytest.mark.parametrize(("l_over_lm", "flags"), CANCELLED, ids=[str(c[0]) for c in CANCELLED])
+def test_cancelled_flags(valid_input, l_over_lm, flags):
+    valid_input["train"]["spacing"] = 12.0
+    valid_input["bridge"]["span"] = 12.0 * l_over_lm
+    res = check_bridge(valid_input, confirm=False)
+    got = {h.j: h.cancelled for h in res.harmonics}
+    assert got == flags
+    assert not got[res.governing_harmonic]  # a suppressed harmonic never governs
+    assert ("primary_cancelled" in {w.code for w in res.warnings}) is flags[1]
