@@ -80,6 +80,33 @@ def reference_solve_ivp(*, n_axles, spacing, mass, speed, n_modes=3, rtol=1e-8):
     return max(vals[i], -r.fun), sol.nfev
 
 
+COLD = """
+import time, numpy as np
+t = time.perf_counter()
+from solver import simulate, sweep
+kw = dict(EI=1e10, rhoA=1e4, span=20.0, n_axles=15, spacing=6.0, axle_mass=3e4)
+simulate(**kw, speed=30.0)
+a = time.perf_counter() - t
+t = time.perf_counter()
+sweep(**kw, speeds=np.array([30.0, 31.0]))
+b = time.perf_counter() - t
+print(f"simulate (incl. import) {a:.1f} s, sweep (parallel kernel) {b:.1f} s")
+"""
+
+
+def cold_compile():
+    """First-call time with an empty numba cache, measured in a fresh interpreter."""
+    import subprocess
+    import tempfile
+
+    root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+    with tempfile.TemporaryDirectory() as d:
+        env = dict(os.environ, NUMBA_CACHE_DIR=d, PYTHONPATH=root)
+        out = subprocess.run([sys.executable, "-c", COLD], env=env, capture_output=True,
+                             text=True, timeout=600)
+    return out.stdout.strip() or out.stderr.strip()[-300:]
+
+
 def best_of(fn, repeat=7, number=5):
     best = math.inf
     for _ in range(repeat):
@@ -95,9 +122,12 @@ def main():
     lm, M = ratio * L, beta * RHOA * L
     kw = dict(EI=EI, rhoA=RHOA, span=L, n_axles=N, spacing=lm, axle_mass=M)
     v = 0.825 * vp_of(ratio)  # near the moving-mass primary resonance
-    print(f"numba threads: {solver.core._k.run_batch.__module__ and os.cpu_count()} cpus; "
+    import numba
+
+    print(f"numba {numba.__version__}, {numba.get_num_threads()} threads, {os.cpu_count()} cpus; "
           f"import {T_IMPORT:.2f} s; default steps_per_period = "
           f"{solver.DEFAULT_STEPS_PER_PERIOD}")
+    print(f"cold compile (empty NUMBA_CACHE_DIR, subprocess): {cold_compile()}")
 
     t = time.perf_counter()
     simulate(**kw, speed=v)
@@ -108,7 +138,7 @@ def main():
     t = time.perf_counter()
     simulate(**kw, speed=v, model="oscillator", suspension_stiffness=4 * M * OMEGA1**2)
     t_c3 = time.perf_counter() - t
-    print(f"first call (compile, or load from numba cache): simulate {t_c1:.2f} s, "
+    print(f"first call in this process (numba cache load): simulate {t_c1:.2f} s, "
           f"sweep {t_c2:.2f} s, oscillator simulate {t_c3:.2f} s")
 
     t_sim, r = best_of(lambda: simulate(**kw, speed=v))
