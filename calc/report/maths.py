@@ -80,10 +80,14 @@ def typeset(latex: str, *, size: float = FORMULA_SIZE_PX, inline: bool = False) 
     except Exception as exc:  # latex2mathml raises several unrelated exception types
         raise FormulaError(f"LaTeX {latex!r} cannot be parsed: {exc!r}") from exc
     _check_mathml(latex, mathml)
+    saved = ziamath.config.svg2
+    ziamath.config.svg2 = False  # plain paths, no <symbol>/<use>: faster in WeasyPrint
     try:
         svg = ziamath.Math(mathml, size=size).svg()
     except Exception as exc:
         raise FormulaError(f"LaTeX {latex!r} cannot be typeset: {exc!r}") from exc
+    finally:
+        ziamath.config.svg2 = saved
     m = _SIZE_RE.match(svg)
     if m is None:
         raise FormulaError(f"LaTeX {latex!r} gave an SVG without a size")

@@ -1,8 +1,8 @@
 """Figures of the engineering note, drawn with matplotlib (Agg) at printed size, as SVG text.
 
 Output is deterministic: ``svg.hashsalt`` is fixed and the SVG carries no date, so the same
-result gives byte-identical figures. Text is drawn as paths (``svg.fonttype = "path"``), so the
-figures need no fonts from the PDF engine.
+result gives byte-identical figures. Text stays text (``svg.fonttype = "none"``) in DejaVu Sans,
+the note's font, so figure labels are searchable in the PDF and the SVGs stay small.
 """
 
 from __future__ import annotations
@@ -17,7 +17,8 @@ FIG_WIDTH_IN = 6.3
 
 _RC = {
     "svg.hashsalt": "bridge-check",
-    "svg.fonttype": "path",
+    "svg.fonttype": "none",
+    "mathtext.fontset": "dejavusans",
     "font.family": "DejaVu Sans",
     "font.size": 8.0,
     "axes.titlesize": 8.5,
