@@ -10,6 +10,7 @@ from __future__ import annotations
 import difflib
 import hashlib
 import json
+import re
 from pathlib import Path
 from typing import Any
 
@@ -58,6 +59,29 @@ class _StrictLoader(yaml.SafeLoader):
                 )
             seen.add(key)
         return super().construct_mapping(node, deep=deep)
+
+
+# Numbers as YAML 1.2 reads them. PyYAML follows YAML 1.1, where `span: 1:30` is the
+# sexagesimal integer 90, `n_axles: 0x0F` is 15 and `0o17` octal: silent surprises in an input
+# file. Here only plain decimal integers and floats are numbers; anything else stays a string
+# and is then rejected (or read as a quantity) by the field's validator.
+_INT, _FLOAT = "tag:yaml.org,2002:int", "tag:yaml.org,2002:float"
+_StrictLoader.yaml_implicit_resolvers = {
+    first: [(tag, rx) for tag, rx in resolvers if tag not in (_INT, _FLOAT)]
+    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
+}
+_StrictLoader.add_implicit_resolver(_INT, re.compile(r"^[-+]?[0-9]+$"), list("-+0123456789"))
+_StrictLoader.add_implicit_resolver(
+    _FLOAT,
+    re.compile(
+        r"^(?:[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?"
+        r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$"
+    ),
+    list("-+0123456789."),
+)
+_StrictLoader.add_constructor(  # decimal even with a leading zero (YAML 1.1 reads 010 as 8)
+    _INT, lambda loader, node: int(loader.construct_scalar(node))
+)
 
 
 def parse_yaml(text: str, source: str = "<input>") -> dict[str, Any]:

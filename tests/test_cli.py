@@ -135,6 +135,8 @@ BAD = [
     ("huge-int-literal", sub("span: 20", "span: 1" + "0" * 5000), None, ["invalid YAML"]),
     ("deep-nesting", "a: " + "[" * 3000 + "]" * 3000 + "\n", None, ["invalid YAML"]),
     ("two-documents", BASE + "---\n" + BASE, None, ["invalid YAML"]),
+    ("sexagesimal-span", sub("span: 20", "span: 1:30"), "bridge.span", ["not a number"]),
+    ("hex-n-axles", sub("n_axles: 15", "n_axles: 0x0F"), "train.n_axles", ["integer"]),
 ]
 BAD_IDS = [c[0] for c in BAD]
 
@@ -212,7 +214,7 @@ def test_bad_input_in_process(tmp_path, monkeypatch, capsys, case_id, content, p
     _run_main(tmp_path, monkeypatch, capsys, content, case_id, path, words, pdf)
 
 
-@pytest.mark.xfail(strict=True, reason=OVERFLOW_REASON)
+# formerly xfail (OVERFLOW_REASON): fixed by the span bounds and the f_1 plausibility check
 @pytest.mark.parametrize(
     ("case_id", "content", "path", "words"), OVERFLOW, ids=[c[0] for c in OVERFLOW]
 )
@@ -263,7 +265,7 @@ def test_bad_input_subprocess(run_cli, tmp_path, case_id, content, path, words):
     _run_sub(run_cli, tmp_path, content, case_id, path, words)
 
 
-@pytest.mark.xfail(strict=True, reason=OVERFLOW_REASON)
+# formerly xfail (OVERFLOW_REASON): fixed by the span bounds and the f_1 plausibility check
 @pytest.mark.parametrize(
     ("case_id", "content", "path", "words"), OVERFLOW, ids=[c[0] for c in OVERFLOW]
 )

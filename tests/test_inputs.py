@@ -278,3 +278,40 @@ def test_load_input_missing_and_directory(tmp_path):
 
 def test_input_error_is_value_error():
     assert issubclass(InputError, ValueError)
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("a: 1:30\n", "1:30"),  # YAML 1.1 (plain PyYAML): sexagesimal 90
+        ("a: 0x0F\n", "0x0F"),  # YAML 1.1: 15
+        ("a: 0o17\n", "0o17"),  # YAML 1.1: 15
+        ("a: 010\n", 10),  # YAML 1.1: octal 8
+        ("a: 15\n", 15),
+        ("a: -3\n", -3),
+        ("a: 1.0e+10\n", 1.0e10),
+        ("a: 1e10\n", 1.0e10),  # YAML 1.2 float; plain PyYAML: the string '1e10'
+        ("a: .5\n", 0.5),
+        ("a: yes\n", True),
+    ],
+)
+def test_numbers_read_as_yaml_1_2(text, expected):
+    """Only plain decimal numbers are numbers (YAML 1.2 core schema), no 1.1 surprises."""
+    assert parse_yaml(text)["a"] == expected
+    assert type(parse_yaml(text)["a"]) is type(expected)
+
+
+def test_plain_pyyaml_would_read_sexagesimal():
+    """Why the resolver is replaced: PyYAML (YAML 1.1) reads `1:30` as 90 and `010` as 8."""
+    assert yaml.safe_load("a: 1:30\nb: 010\n") == {"a": 90, "b": 8}
+
+
+@pytest.mark.parametrize(("field", "text"), [("span", "1:30"), ("span", "0x14")])
+def test_yaml_1_1_numbers_rejected_in_fields(tmp_path, field, text):
+    p = tmp_path / "in.yaml"
+    p.write_text(
+        f"bridge: {{{field}: {text}, EI: 1.0e+10, mass_per_length: 10000}}\n"
+        "train: {n_axles: 15, spacing: 6, axle_mass: 20000}\n"
+    )
+    with pytest.raises(InputError, match=rf"bridge\.{field}: .*not a number"):
+        load_input(p)
