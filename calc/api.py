@@ -13,7 +13,7 @@ from typing import Any
 
 from calc import equations as eq
 from calc.checks import resolve_damping, run_checks, speed_range
-from calc.inputs import canonical_sha256, read_input_file, validate_input
+from calc.inputs import InputError, canonical_sha256, read_input_file, validate_input
 from calc.models import (
     Advisory,
     BridgeInput,
@@ -517,11 +517,15 @@ def check_bridge(
     Raises calc.InputError (a ValueError) with a one-line message on bad input.
     """
     model, sha = _as_input(inp)
+    source = str(inp) if isinstance(inp, (str, Path)) else "<input>"
     cf = _closed_form(model)
     damping = resolve_damping(model)
     warnings = _warnings(model, cf, damping)
     do_confirm = model.analysis.confirm if confirm is None else confirm
-    confirmation = _confirm(model, cf, damping, progress) if do_confirm else None
+    try:
+        confirmation = _confirm(model, cf, damping, progress) if do_confirm else None
+    except ValueError as exc:  # the solver refuses (e.g. a run above its step cap)
+        raise InputError(f"{source}: the numerical confirmation cannot run: {exc}") from None
     omega_s = None
     if model.train.suspension_stiffness is not None:
         omega_s = eq.omega_ratio(
@@ -548,9 +552,12 @@ def check_bridge(
             )
     if do_confirm and progress is not None:
         progress(1.0, "design checks over the speed range")
-    checks, range_sweep = run_checks(
-        model, {**cf, "warnings": warnings}, confirmation, damping, sweep=do_confirm
-    )
+    try:
+        checks, range_sweep = run_checks(
+            model, {**cf, "warnings": warnings}, confirmation, damping, sweep=do_confirm
+        )
+    except ValueError as exc:
+        raise InputError(f"{source}: the speed-range sweep cannot run: {exc}") from None
     st = cf.pop("static")
     verifications = [c for c in checks if not c.informative]
     return CheckResult(

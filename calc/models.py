@@ -29,10 +29,17 @@ from calc.units import DIMENSIONS, to_si
 MAX_AXLES = 1000
 """Cap on train.n_axles: longer trains than any in service (a 400 m train has ~100 axles)."""
 MAX_HARMONIC = 10
+F1_RANGE = (0.001, 5000.0)
+"""Plausible fundamental frequencies of a bridge span [Hz]; outside means wrong units."""
 
 
-def _quantity(kind: str, *, allow_zero: bool = False) -> Any:
-    """An SI float field that also accepts a quantity string of the given kind."""
+def _quantity(
+    kind: str, *, allow_zero: bool = False, lo: float | None = None, hi: float | None = None
+) -> Any:
+    """An SI float field that also accepts a quantity string of the given kind.
+
+    lo, hi: documented plausibility bounds in SI (inclusive); outside them is an input error.
+    """
     dim, si, example = DIMENSIONS[kind]
 
     def before(v: Any) -> float:
@@ -46,6 +53,10 @@ def _quantity(kind: str, *, allow_zero: bool = False) -> Any:
                 raise ValueError(f"must be >= 0 {si}, got {v:g}")
         elif v <= 0:
             raise ValueError(f"must be > 0 {si}, got {v:g}")
+        if lo is not None and v < lo:
+            raise ValueError(f"{v:g} {si} is below the supported minimum {lo:g} {si}")
+        if hi is not None and v > hi:
+            raise ValueError(f"{v:g} {si} is above the supported maximum {hi:g} {si}")
         return v
 
     schema = {
@@ -59,7 +70,11 @@ def _quantity(kind: str, *, allow_zero: bool = False) -> Any:
     return Annotated[float, BeforeValidator(before), AfterValidator(after), WithJsonSchema(schema)]
 
 
+MIN_SPAN, MAX_SPAN = 0.5, 1000.0
+"""Supported spans [m]: from a culvert to the longest simply supported girders, with margin."""
+
 Length = _quantity("length")
+Span = _quantity("length", lo=MIN_SPAN, hi=MAX_SPAN)
 Mass = _quantity("mass")
 Speed = _quantity("speed")
 FlexuralRigidity = _quantity("flexural_rigidity")
@@ -116,7 +131,7 @@ class _Section(BaseModel):
 class Bridge(_Section):
     """The span: a simply supported Euler-Bernoulli beam."""
 
-    span: Length = Field(description="Span l between bearings [m].")
+    span: Span = Field(description="Span l between bearings [m], 0.5 to 1000.")
     EI: FlexuralRigidity = Field(description="Bending stiffness EI of the deck [N m^2].")
     mass_per_length: MassPerLength = Field(
         description="Mass per unit length rho A of the deck, including ballast and track [kg/m]."
@@ -149,6 +164,20 @@ class Bridge(_Section):
         if v != "simply_supported":
             raise ValueError(f"support '{v}' is not supported; only 'simply_supported' is")
         return v
+
+    @model_validator(mode="after")
+    def _plausible_frequency(self) -> Bridge:
+        try:
+            f1 = (math.pi / self.span) ** 2 * math.sqrt(self.EI / self.mass_per_length)
+            f1 /= 2.0 * math.pi
+        except (OverflowError, ZeroDivisionError):
+            f1 = math.inf
+        if not (math.isfinite(f1) and F1_RANGE[0] <= f1 <= F1_RANGE[1]):
+            raise ValueError(
+                f"span, EI and mass_per_length give f_1 = {f1:.4g} Hz, outside"
+                f" {F1_RANGE[0]:g}-{F1_RANGE[1]:g} Hz: check their units"
+            )
+        return self
 
     @model_validator(mode="after")
     def _deck_for_en(self) -> Bridge:
