@@ -486,3 +486,32 @@ def test_import_calc_stays_light():
     )
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     subprocess.run([sys.executable, "-c", code], check=True, cwd=ROOT, env=env)
+
+
+def test_templates_found_in_wheel_layout(tmp_path):
+    """Installed from a wheel, the templates live in calc/templates (pyproject package-dir)."""
+    import shutil
+
+    site = tmp_path / "site"
+    shutil.copytree(ROOT / "calc", site / "calc", ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(ROOT / "solver", site / "solver", ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(ROOT / "templates", site / "calc" / "templates")
+    code = (
+        "import sys\n"
+        "from calc import check_bridge\n"
+        "from calc.report import render_html\n"
+        "from calc.report.render import templates_dir\n"
+        "print(templates_dir())\n"
+        "html = render_html(check_bridge(sys.argv[1], confirm=False))\n"
+        "assert '4 Closed-form resonance speeds' in html\n"
+    )
+    env = {**os.environ, "PYTHONPATH": str(site)}
+    out = subprocess.run(
+        [sys.executable, "-c", code, str(DEFAULT)],
+        check=True,
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+    )
+    assert Path(out.stdout.strip()) == (site / "calc" / "templates").resolve()

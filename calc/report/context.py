@@ -458,7 +458,7 @@ def build_context(res: Any) -> dict[str, Any]:
             "v_res_mean": fm.fmt_ms(res.v_res_mean),
             "v_res_mean_kmh": fm.fmt_kmh(res.v_res_mean),
             "governing": str(res.governing_harmonic),
-            "k_positions": ", ".join(f"{x:.2f}" for x in res.k_positions),
+            "k_positions": ", ".join(f"{x:.2f}" for x in sorted(res.k_positions)),
             "max_speed": None if max_speed is None else fm.fmt_ms(max_speed),
             "max_speed_kmh": None if max_speed is None else fm.fmt_kmh(max_speed),
             "primary_cancelled": bool(primary.cancelled) if primary is not None else False,
