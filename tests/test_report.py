@@ -515,3 +515,26 @@ def test_templates_found_in_wheel_layout(tmp_path):
         text=True,
     )
     assert Path(out.stdout.strip()) == (site / "calc" / "templates").resolve()
+
+
+def test_sprung_axles_rendered(default_result, weasy_warnings):
+    """A confirmation with sprung axles shows the oscillator peak ([AK2016] Fig. 7)."""
+    from calc.models import OscillatorComparison
+
+    c = default_result.confirmation
+    osc = OscillatorComparison(
+        omega_ratio=2.0,
+        v_true=0.98 * c.v_true,
+        alpha_true=0.98 * c.alpha_true,
+        daf_true=0.95 * c.daf_true,
+        speed_diff_pct=-2.0,
+        daf_diff_pct=-5.0,
+        daf_spectrum=[0.95 * d for d in c.spectrum.daf_mass],
+    )
+    res = default_result.model_copy(
+        update={"confirmation": c.model_copy(update={"oscillator": osc}), "suspension_omega": 2.0}
+    )
+    text, _ = pdf_text(render_pdf(render_html(res)))
+    assert "speed sweep, sprung axles (oscillators)" in text
+    assert f"{fm.fmt_ms(osc.v_true)} m/s = {fm.fmt_kmh(osc.v_true)} km/h" in text
+    assert "Ω = 2" in text

@@ -139,6 +139,50 @@ def _inputs(res: Any) -> list[dict[str, str]]:
             "" if li.max_speed is None else "m/s",
             "line.max_speed",
         ),
+    ]
+    ks = getattr(t, "suspension_stiffness", None)
+    if ks is not None:
+        rows += [
+            (
+                "Suspension stiffness per axle",
+                "K",
+                "s",
+                fm.fmt_input(ks),
+                "N/m",
+                "train.suspension_stiffness",
+            ),
+            (
+                "Suspension damping per axle",
+                "c",
+                "s",
+                fm.fmt_input(getattr(t, "suspension_damping", 0.0)),
+                "N s/m",
+                "train.suspension_damping",
+            ),
+        ]
+    if getattr(li, "min_speed", None) is not None:
+        rows.append(
+            (
+                "Lower end of the checked speeds",
+                "v",
+                "min",
+                f"{fm.fmt_ms(li.min_speed)} ({fm.fmt_kmh(li.min_speed)} km/h)",
+                "m/s",
+                "line.min_speed",
+            )
+        )
+    if getattr(li, "design_speed_factor", None) is not None:
+        rows.append(
+            (
+                "Design speed / line speed",
+                "",
+                "",
+                fm.fmt_input(li.design_speed_factor),
+                "–",
+                "line.design_speed_factor",
+            )
+        )
+    rows += [
         ("Modes in the coupled ODE", "n", "", str(an.n_modes), "–", "analysis.n_modes"),
         (
             "Harmonics reported",
@@ -179,11 +223,13 @@ def _confirmation(res: Any) -> dict[str, Any] | None:
     c = res.confirmation
     if c is None:
         return None
+    osc_curve = getattr(getattr(c, "oscillator", None), "daf_spectrum", None)
     spectrum = plots.daf_spectrum_svg(
         c.spectrum.speeds,
         c.spectrum.daf_force,
         c.spectrum.daf_mass,
         {"v_p": res.v_p, "v_res": res.v_res, "v_true": c.v_true},
+        daf_oscillator=osc_curve,
     )
     period_1 = 2.0 * math.pi / res.omega_1
     hist = plots.histories_svg(
@@ -227,6 +273,28 @@ def _confirmation(res: Any) -> dict[str, Any] | None:
             "ref": "[AK2016] Eq. (1)–(22)",
         },
     ]
+    osc = getattr(c, "oscillator", None)
+    oscillator = None
+    if osc is not None:
+        oscillator = {
+            "omega_ratio": fm.fmt_sig(osc.omega_ratio, 3),
+            "v": fm.fmt_ms(osc.v_true),
+            "v_kmh": fm.fmt_kmh(osc.v_true),
+            "alpha": fm.fmt_alpha(osc.alpha_true),
+            "daf": fm.fmt_daf(osc.daf_true),
+            "speed_diff_pct": fm.fmt_pct(osc.speed_diff_pct),
+            "daf_diff_pct": fm.fmt_pct(osc.daf_diff_pct),
+        }
+        alpha_rows.append(
+            {
+                "method": "speed sweep, sprung axles (oscillators)",
+                "alpha": fm.fmt_alpha(osc.alpha_true),
+                "v": fm.fmt_ms(osc.v_true),
+                "v_kmh": fm.fmt_kmh(osc.v_true),
+                "err": err(osc.alpha_true),
+                "ref": "[AK2016] Fig. 6, 7",
+            }
+        )
     s, cv = c.settings, c.convergence
     return {
         "spectrum_svg": svg_data_uri(spectrum),
@@ -240,6 +308,7 @@ def _confirmation(res: Any) -> dict[str, Any] | None:
         "err_eq26_pct": fm.fmt_pct(c.err_eq26_pct),
         "err_mean_pct": fm.fmt_pct(c.err_mean_pct),
         "alpha_rows": alpha_rows,
+        "oscillator": oscillator,
         "histories": [
             {
                 "label": h.label,
@@ -461,6 +530,9 @@ def build_context(res: Any) -> dict[str, Any]:
             "k_positions": ", ".join(f"{x:.2f}" for x in sorted(res.k_positions)),
             "max_speed": None if max_speed is None else fm.fmt_ms(max_speed),
             "max_speed_kmh": None if max_speed is None else fm.fmt_kmh(max_speed),
+            "suspension_omega": None
+            if getattr(res, "suspension_omega", None) is None
+            else fm.fmt_sig(res.suspension_omega, 3),
             "primary_cancelled": bool(primary.cancelled) if primary is not None else False,
         },
         "inputs": _inputs(res),

@@ -139,8 +139,11 @@ def daf_spectrum_svg(
     daf_force: Sequence[float],
     daf_mass: Sequence[float],
     markers: dict[str, float],
+    daf_oscillator: Sequence[float] | None = None,
 ) -> str:
     """DAF against speed for moving forces and moving masses (the paper's Figs. 2 and 3).
+
+    daf_oscillator: DAF of sprung axles at the same speeds (the paper's Fig. 7), drawn if given.
 
     speeds [m/s]; daf_force, daf_mass [-]; markers: vertical lines, keys ``v_p``, ``v_res``,
     ``v_true`` (values [m/s]; a missing key is not drawn). The top axis gives km/h.
@@ -157,6 +160,15 @@ def daf_spectrum_svg(
         fig, ax = plt.subplots(figsize=(FIG_WIDTH_IN, 2.9))
         ax.plot(speeds, daf_force, color="#999999", lw=1.0, label="moving forces")
         ax.plot(speeds, daf_mass, color="black", lw=1.2, label="moving masses")
+        if daf_oscillator is not None:
+            ax.plot(
+                speeds,
+                daf_oscillator,
+                color="#1b7837",
+                lw=1.0,
+                ls="-.",
+                label="sprung axles (oscillators)",
+            )
         for key in ("v_p", "v_res", "v_true"):
             if key in markers and markers[key] is not None:
                 st = _LINE_STYLES[key]
