@@ -343,6 +343,16 @@ def test_fetcher_serves_data_uris():
     assert r.read() == b"a b"
 
 
+def test_render_pdf_refuses_a_file_image(tmp_path):
+    """render_pdf turns a refused fetch into NoteError (WeasyPrint raises a BaseException)."""
+    from calc.report import NoteError
+
+    secret = tmp_path / "secret.svg"
+    secret.write_text('<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10"/>')
+    with pytest.raises(NoteError, match="may not load"):
+        render_pdf(f'<html><body><img src="{secret.as_uri()}"></body></html>')
+
+
 def test_fetcher_blocks_a_file_image_in_weasyprint(tmp_path):
     """Belt and braces: even markup that reaches WeasyPrint cannot load a local file."""
     import weasyprint
@@ -374,6 +384,13 @@ def test_bad_working_formula_fails_render(quick_result):
     bad = quick_result.working[0].model_copy(update={"latex_expr": r"\nosuchmacro{x}"})
     res = quick_result.model_copy(update={"working": [bad, *quick_result.working[1:]]})
     with pytest.raises(FormulaError):
+        render_html(res)
+
+
+def test_non_finite_working_value_fails_render(quick_result):
+    bad = quick_result.working[0].model_copy(update={"value": float("nan")})
+    res = quick_result.model_copy(update={"working": [bad]})
+    with pytest.raises(FormulaError, match="non-finite"):
         render_html(res)
 
 

@@ -8,6 +8,7 @@ imported lazily by the CLI and never by ``calc/__init__.py``, so ``import calc``
 
 from __future__ import annotations
 
-from calc.report.render import NoteError, render_html, render_pdf, write_note
+from calc.report.errors import FormulaError, NoteError
+from calc.report.render import render_html, render_pdf, write_note
 
-__all__ = ["NoteError", "render_html", "render_pdf", "write_note"]
+__all__ = ["FormulaError", "NoteError", "render_html", "render_pdf", "write_note"]

@@ -16,6 +16,7 @@ from typing import Any
 
 from calc.report import formatting as fm
 from calc.report import plots
+from calc.report.errors import FormulaError
 from calc.report.maths import Typeset, svg_data_uri, typeset
 
 __all__ = ["build_context"]
@@ -69,7 +70,10 @@ def _step(ws: Any) -> Step:
     sym = ws.latex_symbol.strip()
     expr = (ws.latex_expr or "").strip()
     subst = (ws.latex_subst or "").strip()
-    result = _value_latex(ws.value, ws.unit)
+    try:
+        result = _value_latex(ws.value, ws.unit)
+    except (TypeError, ValueError) as exc:
+        raise FormulaError(f"working step {ws.symbol!r}: {exc}") from exc
     first = [sym]
     if expr:
         first.append(expr)

@@ -13,16 +13,14 @@ import re
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 
+from calc.report.errors import FormulaError
+
 __all__ = ["FormulaError", "Typeset", "svg_data_uri", "typeset"]
 
 FORMULA_SIZE_PX = 14.0
 """Base font size of typeset formulas, CSS px (1 px = 0.75 pt): matches 10.5 pt body text."""
 
 _MATHML_NS = "{http://www.w3.org/1998/Math/MathML}"
-
-
-class FormulaError(ValueError):
-    """A LaTeX formula that cannot be typeset."""
 
 
 @dataclass(frozen=True)

@@ -19,8 +19,11 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
+from calc.report.errors import FormulaError, NoteError
+
 __all__ = [
     "DataOnlyFetcher",
+    "FormulaError",
     "NoteError",
     "render_html",
     "render_pdf",
@@ -29,10 +32,6 @@ __all__ = [
 ]
 
 NOTE_TEMPLATE = "note.html.j2"
-
-
-class NoteError(RuntimeError):
-    """The note could not be rendered or written."""
 
 
 def templates_dir() -> Path:
@@ -139,9 +138,14 @@ def render_pdf(html: str) -> bytes:
     rendering is warning-free on every machine.
     """
     import weasyprint
+    from weasyprint.urls import FatalURLFetchingError
 
-    doc = weasyprint.HTML(string=html, base_url=None, url_fetcher=DataOnlyFetcher())
-    pdf = doc.write_pdf(full_fonts=not _can_subset_fonts())
+    try:
+        doc = weasyprint.HTML(string=html, base_url=None, url_fetcher=DataOnlyFetcher())
+        pdf = doc.write_pdf(full_fonts=not _can_subset_fonts())
+    except FatalURLFetchingError as exc:  # a BaseException in WeasyPrint: convert it
+        cause = exc.__cause__ or exc
+        raise NoteError(f"the note refers to a resource it may not load: {cause}") from None
     if not pdf or not pdf.startswith(b"%PDF-"):
         raise NoteError("WeasyPrint produced no PDF")
     return pdf
