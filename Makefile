@@ -42,13 +42,15 @@ bench: $(VENV)/.installed-test
 
 # A non-editable install into a fresh venv, used from outside the source tree.
 check-install: sysdeps
-	@set -e; d=$$(mktemp -d); \
+	@set -e; d=$$(mktemp -d); trap 'rm -rf "$$d"' EXIT; \
 	$(PYTHON) -m venv $$d/venv; $$d/venv/bin/pip install -q --upgrade pip; \
 	$$d/venv/bin/pip install -q .; \
-	cd $$d && ./venv/bin/bridge-check --no-confirm >/dev/null \
-	  && ./venv/bin/bridge-check --no-confirm -o $$d/note.pdf >/dev/null && test -s $$d/note.pdf \
-	  && ./venv/bin/python -c "import calc, solver; print('non-editable install OK:', calc.__file__)"; \
-	rm -rf $$d
+	cd $$d; \
+	./venv/bin/bridge-check --no-confirm > /dev/null; \
+	./venv/bin/bridge-check --no-confirm -o $$d/note.pdf > /dev/null; \
+	test -s $$d/note.pdf; \
+	./venv/bin/bridge-check init $$d/t.yaml && ./venv/bin/bridge-check $$d/t.yaml --no-confirm > /dev/null; \
+	./venv/bin/python -c "import calc, solver; print('non-editable install OK:', calc.__file__)"
 
 lint: $(VENV)/.installed-test
 	$(BIN)/ruff check calc solver tests benchmarks
