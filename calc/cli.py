@@ -1,7 +1,7 @@
 """Command line: ``bridge-check [INPUT.yaml] [--json] [-o note.pdf] [--html note.html]``.
 
 Exit status: 0 success, 1 a design check failed (only with --fail-on-check), 2 invalid input or
-usage. Errors are one line on stderr, never a traceback.
+usage, 3 the note could not be written. Errors are one line on stderr, never a traceback.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from calc._version import __version__
 from calc.inputs import InputError
 from calc.resources import default_example, template_input
 
-EXIT_OK, EXIT_CHECK_FAILED, EXIT_INPUT = 0, 1, 2
+EXIT_OK, EXIT_CHECK_FAILED, EXIT_INPUT, EXIT_NOTE_FAILED = 0, 1, 2, 3
 DEFAULT_NOTE = "bridge-check-note.pdf"
 
 
@@ -39,7 +39,8 @@ def _main_parser() -> argparse.ArgumentParser:
         epilog=(
             "other commands:  bridge-check schema   print the JSON Schema of the input\n"
             "                 bridge-check init [PATH]   write a commented template input\n"
-            "exit status: 0 ok, 1 a check failed (--fail-on-check), 2 invalid input"
+            "exit status: 0 ok, 1 a check failed (--fail-on-check), 2 invalid input,"
+            " 3 note not written"
         ),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
@@ -189,14 +190,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(summary(res))
     if out is not None or args.html is not None:
         try:
-            from calc.report import write_note
-        except ImportError as exc:  # report extra not importable
-            return _fail(f"cannot write the note: {exc}", 1)
-        write_note(
-            res,
-            pdf_path=Path(out) if out else None,
-            html_path=Path(args.html) if args.html else None,
-        )
+            from calc.report import NoteError, write_note
+        except ImportError as exc:  # the report dependencies are not importable
+            return _fail(f"cannot write the note: {exc}", EXIT_NOTE_FAILED)
+        try:
+            write_note(
+                res,
+                pdf_path=Path(out) if out else None,
+                html_path=Path(args.html) if args.html else None,
+            )
+        except (NoteError, OSError) as exc:
+            return _fail(f"cannot write the note: {exc}", EXIT_NOTE_FAILED)
         for target in (out, args.html):
             if target:
                 print(f"wrote {target}", file=sys.stderr)
