@@ -34,6 +34,7 @@ SECTION_TITLES = [
     "4 Closed-form resonance speeds",
     "5 Numerical confirmation",
     "6 Checks",
+    "7 Conclusions",
     "Appendix A Solver settings and convergence",
     "Appendix B Validation against the paper's Table 1",
 ]
