@@ -221,3 +221,33 @@ def test_suspension_soft_warning_and_applicability():
     assert any(w.code == "suspension_soft" for w in res.warnings)
     app = next(c for c in res.checks if c.name == "Applicability of Eq. (26)")
     assert not app.passed and "suspension_soft" in app.note
+
+
+def test_stiff_suspension_oscillator_matches_moving_mass():
+    # Omega = 10: the sprung axles follow the deck, so the oscillator train's primary resonance
+    # must coincide with the moving-mass one (paper Fig. 7: agreement improves with Omega).
+    d = base(train={"axle_mass": 0.15 * 1e4 * 20})
+    w1 = (math.pi / 20.0) ** 2 * math.sqrt(1e10 / 1e4)
+    d["train"]["suspension_stiffness"] = (10.0 * w1) ** 2 * 0.15 * 1e4 * 20
+    res = check_bridge(d)
+    osc = res.confirmation.oscillator
+    assert osc.omega_ratio == pytest.approx(10.0)
+    assert abs(osc.speed_diff_pct) < 0.5 and abs(osc.daf_diff_pct) < 1.0
+    assert not any(w.code == "suspension_soft" for w in res.warnings)
+
+
+def test_cli_fail_on_check_exit_status(tmp_path):
+    import yaml
+
+    from calc.cli import main
+
+    vp = v_p1(20.0, 1e10, 1e4, 6.0)
+    d = base(train={"axle_mass": 0.1 * 1e4 * 20},
+             line={"min_speed": 0.6 * vp, "max_speed": 1.1 * vp / 1.2})
+    p = tmp_path / "resonant.yaml"
+    p.write_text(yaml.safe_dump(d))
+    assert main([str(p)]) == 0  # a failed check alone does not change the exit status
+    assert main([str(p), "--fail-on-check"]) == 1
+    d["bridge"]["acceleration_limit"] = 1e3  # nothing fails now
+    p.write_text(yaml.safe_dump(d))
+    assert main([str(p), "--fail-on-check"]) == 0
