@@ -136,13 +136,18 @@ def _closed_form(inp: BridgeInput) -> dict[str, Any]:
             symbol="k",
             latex_symbol="k",
             latex_expr=r"\#\{x_i \in (0,l)\}\ \text{at}\ \max_{s} \sum_i \delta_{mid}(x_i)",
-            latex_subst=rf"N = {N},\ l_m/l = {_num(lm / l)}",
+            latex_subst=(
+                r"\#\{"
+                + r",\ ".join(rf"{_num(u * l)}\,\text{{m}}" for u in sorted(st.positions))
+                + r"\}"
+            ),
             value=float(k),
             unit="-",
             ref="[AK2016] §3, Eq. (24)",
             note=(
-                f"exact search of the static midspan influence line; maximum deflection"
-                f" {st.deflection:.4f} W_stat with {k} masses on the span"
+                f"exact search of the static midspan influence line over all positions of the"
+                f" N = {N} masses at l_m/l = {lm / l:.4g}; maximum deflection"
+                f" {st.deflection:.4f} W_stat with {k} masses on the span at the positions shown"
             ),
         ),
         _step(eq.alpha, "alpha", rf"\left(1 + {k}\cdot {_num(be)}\right)^{{-1/2}}", a, "-"),
