@@ -482,6 +482,8 @@ def test_figures_are_deterministic(default_result):
     a, b = plots.daf_spectrum_svg(*args), plots.daf_spectrum_svg(*args)
     assert a == b
     assert "<dc:date>" not in a
+    # made at printed size: the SVG's own width is the figure width in points
+    assert f'width="{plots.FIG_WIDTH_IN * 72:g}pt"' in a
 
 
 def test_html_is_deterministic(quick_result, monkeypatch):
