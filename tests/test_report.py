@@ -388,6 +388,19 @@ def test_bad_working_formula_fails_render(quick_result):
         render_html(res)
 
 
+def test_long_working_line_is_split_after_the_expression(quick_result):
+    from calc.report.context import WORKING_WIDTH_PX, _step
+
+    ws = quick_result.working[0]
+    long_subst = r" \cdot ".join([ws.latex_subst] * 4)
+    step = _step(ws.model_copy(update={"latex_subst": long_subst}))
+    assert len(step.lines) == 2
+    assert step.lines[1].latex.startswith("= ")
+    assert step.lines[0].width_px <= WORKING_WIDTH_PX
+    assert step.lines[0].latex == f"{ws.latex_symbol} = {ws.latex_expr}"
+    assert len(_step(ws).lines) == 1  # the real omega_1 step fits on one line
+
+
 def test_non_finite_working_value_fails_render(quick_result):
     bad = quick_result.working[0].model_copy(update={"value": float("nan")})
     res = quick_result.model_copy(update={"working": [bad]})

@@ -11,7 +11,7 @@ from __future__ import annotations
 import datetime as _dt
 import math
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 from calc.report import formatting as fm
@@ -38,15 +38,6 @@ class Step:
     ref: str
     note: str
     figure: str | None = None  # data URI of a figure shown with the step
-
-
-@dataclass(frozen=True)
-class Row:
-    """A generic table row: cells already formatted as text."""
-
-    cells: list[str]
-    css: str = ""
-    extra: dict[str, Any] = field(default_factory=dict)
 
 
 def _text(x: Any) -> str:
@@ -93,7 +84,7 @@ def _step(ws: Any) -> Step:
         lines=lines,
         latex=full,
         result=fm.fmt_sig(ws.value),
-        unit="" if ws.unit in ("-", "") else ws.unit,
+        unit=_unit_text(ws.unit),
         ref=ws.ref,
         note=ws.note or "",
     )
