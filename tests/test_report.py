@@ -571,3 +571,17 @@ def test_sprung_axles_rendered(default_result, weasy_warnings):
     assert "speed sweep, sprung axles (oscillators)" in text
     assert f"{fm.fmt_ms(osc.v_true)} m/s = {fm.fmt_kmh(osc.v_true)} km/h" in text
     assert "Ω = 2" in text
+
+
+@pytest.mark.parametrize("subset", [True, False])
+def test_pdf_without_warnings_with_and_without_font_subsetting(
+    quick_result, monkeypatch, weasy_warnings, subset
+):
+    """Without HarfBuzz-Subset the fonts are embedded whole: larger PDF, still no warning."""
+    from calc.report import render as render_mod
+
+    if subset and not render_mod._can_subset_fonts():
+        pytest.skip("HarfBuzz-Subset is not installed")
+    monkeypatch.setattr(render_mod, "_can_subset_fonts", lambda: subset)
+    text, _ = pdf_text(render_pdf(render_html(quick_result)))
+    assert "2 Summary" in text
