@@ -40,9 +40,11 @@ BETA_RANGE = (0.02, 0.20)
 SPACING_RANGE = (0.3, 0.6)
 PAPER_N = 15
 SPECTRUM_RANGE = (0.3, 1.2)  # v/v_p of the plotted spectrum
-SPECTRUM_POINTS = 181
+SPECTRUM_POINTS = 141  # 0.64 % of v_p apart: >= 8 points across a train peak of N = 15
 HISTORY_POINTS = 800
 RTOL = 1e-3
+CONVERGENCE_BRACKET = 0.05
+"""Relative half-width of the speed bracket in which the convergence runs re-locate the peak."""
 OMEGA_AGREEMENT = 2.0
 """[AK2016] Fig. 7: moving mass and moving oscillator agree for Omega >= 2."""
 
@@ -370,10 +372,13 @@ def _confirm(
         damping=z_m,
     )
     tell(0.2, "convergence: half time step")
+    # The convergence runs re-locate the same peak, searched within CONVERGENCE_BRACKET of it.
+    v0 = float(peak.speed)
+    near = (max(lo, v0 / (1 + CONVERGENCE_BRACKET)), min(hi, v0 * (1 + CONVERGENCE_BRACKET)))
     peak_dt = solver.find_resonance(
         **args,
-        v_min=lo,
-        v_max=hi,
+        v_min=near[0],
+        v_max=near[1],
         model="mass",
         n_modes=n_modes,
         rtol=RTOL,
@@ -383,8 +388,8 @@ def _confirm(
     tell(0.4, "convergence: two more modes")
     peak_m = solver.find_resonance(
         **args,
-        v_min=lo,
-        v_max=hi,
+        v_min=near[0],
+        v_max=near[1],
         model="mass",
         n_modes=min(n_modes + 2, 50),
         rtol=RTOL,
