@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from calc import equations as eq
-from calc.checks import resolve_damping, run_checks, speed_range
+from calc.checks import resolve_damping, run_checks, solver_args, speed_range
 from calc.inputs import InputError, canonical_sha256, read_input_file, validate_input
 from calc.models import (
     Advisory,
@@ -340,16 +340,9 @@ def _confirm(
 
     import solver
 
-    b, tr = inp.bridge, inp.train
+    tr = inp.train
     n_modes = inp.analysis.n_modes
-    args = dict(
-        EI=b.EI,
-        rhoA=b.mass_per_length,
-        span=b.span,
-        n_axles=tr.n_axles,
-        spacing=tr.spacing,
-        axle_mass=tr.axle_mass,
-    )
+    args = solver_args(inp)
     z_m, z_f = damping.zeta_mass, damping.zeta_force
     vp = cf["v_p"]
     steps = _default_steps(solver.find_resonance)

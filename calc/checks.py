@@ -101,6 +101,52 @@ def _nearest_harmonic(v: float, v_res_by_j: dict[int, float]) -> tuple[int, floa
     return j, v / vr
 
 
+APPLICABILITY_CODES = frozenset(
+    {
+        "beta_range",
+        "spacing_range",
+        "train_short",
+        "few_masses",
+        "primary_cancelled",
+        "suspension_soft",
+    }
+)
+"""Warning codes that put an input outside the range where the paper validated Eq. (26)."""
+
+
+def _applicability(cf: dict[str, Any]) -> Check:
+    """Check 6: is the input inside the range the paper studied (and Omega >= 2)?"""
+    outside = sorted({w.code for w in cf.get("warnings", [])} & APPLICABILITY_CODES)
+    return Check(
+        name="Applicability of Eq. (26)",
+        value=None,
+        limit=None,
+        unit="-",
+        utilisation=None,
+        passed=not outside,
+        informative=True,
+        reference="[AK2016] §4, Table 1",
+        note=(
+            "inside the range the paper studied"
+            if not outside
+            else "outside the paper's range: " + ", ".join(outside) + " (see warnings)"
+        ),
+    )
+
+
+def solver_args(inp: BridgeInput) -> dict[str, float | int]:
+    """The beam and train keyword arguments of the solver's functions (SI)."""
+    b, tr = inp.bridge, inp.train
+    return dict(
+        EI=b.EI,
+        rhoA=b.mass_per_length,
+        span=b.span,
+        n_axles=tr.n_axles,
+        spacing=tr.spacing,
+        axle_mass=tr.axle_mass,
+    )
+
+
 def run_checks(
     inp: BridgeInput,
     cf: dict[str, Any],
@@ -138,15 +184,7 @@ def run_checks(
             min(MAX_RANGE_POINTS, max(60, RANGE_POINTS_PER_PEAK * math.log(v_hi / v_lo) / width))
         )
         speeds = np.geomspace(v_lo, v_hi, n_pts)
-        args = dict(
-            EI=b.EI,
-            rhoA=b.mass_per_length,
-            span=b.span,
-            n_axles=tr.n_axles,
-            spacing=tr.spacing,
-            axle_mass=tr.axle_mass,
-            damping=damping.zeta_mass,
-        )
+        args = dict(solver_args(inp), damping=damping.zeta_mass)
         sw = solver.sweep(**args, speeds=speeds, model="mass", n_modes=n_acc)
         daf = np.asarray(sw.daf)
         acc = np.asarray(sw.acc_max)
@@ -225,37 +263,7 @@ def run_checks(
     )
 
     if not sweep:
-        # -- 6. applicability of Eq. (26) ----------------------------------------------------------
-        codes = {w.code for w in cf.get("warnings", [])}
-        outside = sorted(
-            codes
-            & {
-                "beta_range",
-                "spacing_range",
-                "train_short",
-                "few_masses",
-                "primary_cancelled",
-                "suspension_soft",
-            }
-        )
-        checks.append(
-            Check(
-                name="Applicability of Eq. (26)",
-                value=None,
-                limit=None,
-                unit="-",
-                utilisation=None,
-                passed=not outside,
-                informative=True,
-                reference="[AK2016] §4, Table 1",
-                note=(
-                    "inside the range the paper studied"
-                    if not outside
-                    else "outside the paper's range: " + ", ".join(outside) + " (see warnings)"
-                ),
-            )
-        )
-
+        checks.append(_applicability(cf))
         return checks, None
 
     # -- 2. governing resonance ----------------------------------------------------------------
@@ -363,36 +371,7 @@ def run_checks(
         )
     )
 
-    # -- 6. applicability of Eq. (26) ----------------------------------------------------------
-    codes = {w.code for w in cf.get("warnings", [])}
-    outside = sorted(
-        codes
-        & {
-            "beta_range",
-            "spacing_range",
-            "train_short",
-            "few_masses",
-            "primary_cancelled",
-            "suspension_soft",
-        }
-    )
-    checks.append(
-        Check(
-            name="Applicability of Eq. (26)",
-            value=None,
-            limit=None,
-            unit="-",
-            utilisation=None,
-            passed=not outside,
-            informative=True,
-            reference="[AK2016] §4, Table 1",
-            note=(
-                "inside the range the paper studied"
-                if not outside
-                else "outside the paper's range: " + ", ".join(outside) + " (see warnings)"
-            ),
-        )
-    )
+    checks.append(_applicability(cf))
 
     return checks, RangeSweep(
         speeds=speeds.tolist(),
