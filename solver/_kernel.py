@@ -24,7 +24,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 MODEL_FORCE = 0
 MODEL_MASS = 1
@@ -89,14 +89,17 @@ def pieces(n_axles, spacing, span, speed, h_target, tail_time):
     return t_a, t_b, ns, klo, khi, n_forced
 
 
-@njit(cache=True, inline='always', error_model='numpy', fastmath=True)
+@njit(cache=True, nogil=True, inline='always', error_model='numpy', boundscheck=False,
+      fastmath=True)
 def _rhs(model, eta, sb, cb, cl, sl, klo, khi, n, q, qd, z, zd, qdd, zdd, P,
          amp, kk, omega2, damp, mass, g, speed, ks, cs,
-         phi, G, rr):
+         phi, G, rr, refactor):
     """Evaluate q'' (into qdd) and body accelerations (zdd), contact forces into P[k].
 
     (sb, cb) = sin/cos(pi X_klo / l) of the first mass on the span; the others follow by the
     fixed rotation (cl, sl) = cos/sin(pi l_m / l) (X_(k+1) = X_k - l_m), which avoids trig calls.
+    The contact matrix I + eta M G and its Cholesky factor (in G) depend on t only: with
+    refactor=False the factor left in G by the previous call at the same time is reused.
     """
     m = khi - klo + 1
     for i in range(n):
@@ -131,7 +134,7 @@ def _rhs(model, eta, sb, cb, cl, sl, klo, khi, n, q, qd, z, zd, qdd, zdd, P,
         else:
             rr[a] = mass * (g - eta * (r + pb))
     if model != MODEL_OSC:
-        if eta != 0.0:
+        if eta != 0.0 and refactor:
             for a in range(m):
                 for b in range(a + 1):
                     sacc = 0.0
@@ -151,6 +154,7 @@ def _rhs(model, eta, sb, cb, cl, sl, klo, khi, n, q, qd, z, zd, qdd, zdd, P,
                     for e in range(a):
                         s2 -= G[b, e] * G[a, e]
                     G[b, a] = s2 / d
+        if eta != 0.0:
             for a in range(m):
                 sacc = rr[a]
                 for e in range(a):
@@ -169,7 +173,7 @@ def _rhs(model, eta, sb, cb, cl, sl, klo, khi, n, q, qd, z, zd, qdd, zdd, P,
             qdd[i] += phi[a, i] * pk
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True, error_model='numpy', boundscheck=False)
 def _hermite_max(w0, d0, w1, d1, h):
     """Max of the cubic Hermite interpolant on one step (values w, time derivatives d)."""
     # p(s) = w0 h00 + h d0 h10 + w1 h01 + h d1 h11, s in [0, 1]
@@ -180,21 +184,18 @@ def _hermite_max(w0, d0, w1, d1, h):
     B = -6.0 * w0 - 4.0 * m0 + 6.0 * w1 - 2.0 * m1
     C = m0
     best = max(w0, w1)
-    roots = np.empty(2)
-    nr = 0
+    r0 = -1.0
+    r1 = -1.0
     if abs(A) < 1e-300:
         if abs(B) > 1e-300:
-            roots[0] = -C / B
-            nr = 1
+            r0 = -C / B
     else:
         disc = B * B - 4.0 * A * C
         if disc >= 0.0:
             sq = math.sqrt(disc)
-            roots[0] = (-B + sq) / (2.0 * A)
-            roots[1] = (-B - sq) / (2.0 * A)
-            nr = 2
-    for r in range(nr):
-        s = roots[r]
+            r0 = (-B + sq) / (2.0 * A)
+            r1 = (-B - sq) / (2.0 * A)
+    for s in (r0, r1):
         if 0.0 < s < 1.0:
             s2 = s * s
             s3 = s2 * s
@@ -205,7 +206,7 @@ def _hermite_max(w0, d0, w1, d1, h):
     return best
 
 
-@njit(cache=True, error_model='numpy', fastmath=True)
+@njit(cache=True, nogil=True, error_model='numpy', boundscheck=False, fastmath=True)
 def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks, cs,
         h_target, tail_time, store, t_out, w_out, a_out, p_out, z_out):
     """Integrate one passage.  Returns (w_max, acc_max, contact_min, w_max_nodes).
@@ -278,7 +279,8 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
             sb = math.sin(th)
             cb = math.cos(th)
             _rhs(model, eta, sb, cb, cl, sl, klo, khi, n, q, qd, z, zd, qdd, zdd, P, amp, kk,
-                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr)
+                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr,
+                 st == 0)
             wm = 0.0
             wd = 0.0
             am = 0.0
@@ -331,7 +333,8 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
             sb2 = sb * ch + cb * sh
             cb2 = cb * ch - sb * sh
             _rhs(model, eta, sb2, cb2, cl, sl, klo, khi, n, tq, tv, tz, tzd, qdd, zdd, P, amp, kk,
-                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr)
+                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr,
+                 True)
             for i in range(n):
                 sq[i] += 2.0 * tv[i]
                 sv[i] += 2.0 * qdd[i]
@@ -347,7 +350,8 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
                 tz[k] = z[k] + h2 * vz
                 tzd[k] = zd[k] + h2 * zdd[k]
             _rhs(model, eta, sb2, cb2, cl, sl, klo, khi, n, tq, tv, tz, tzd, qdd, zdd, P, amp, kk,
-                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr)
+                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr,
+                 False)
             for i in range(n):
                 sq[i] += 2.0 * tv[i]
                 sv[i] += 2.0 * qdd[i]
@@ -365,7 +369,8 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
             sb4 = sb2 * ch + cb2 * sh
             cb4 = cb2 * ch - sb2 * sh
             _rhs(model, eta, sb4, cb4, cl, sl, klo, khi, n, tq, tv, tz, tzd, qdd, zdd, P, amp, kk,
-                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr)
+                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr,
+                 True)
             h6 = h / 6.0
             for i in range(n):
                 q[i] += h6 * (sq[i] + tv[i])
@@ -376,21 +381,18 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
     return w_max, acc_max, c_min, w_max_nodes
 
 
-@njit(cache=True, parallel=True)
-def run_batch(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speeds, spacing, ks, cs,
-              steps_per_period, omega_top):
-    """Scalar outputs (w_max, acc_max, contact_min) for many speeds, prange over speeds."""
-    nv = speeds.shape[0]
-    w_max = np.empty(nv)
-    acc_max = np.empty(nv)
-    c_min = np.empty(nv)
-    h_target = 2.0 * math.pi / omega_top / steps_per_period
+@njit(cache=True, nogil=True)
+def run_many(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speeds, start, stride,
+             spacing, ks, cs, h_target, w_max, acc_max, c_min):
+    """Scalar outputs of run for speeds[start::stride] into the same entries of the outputs.
+
+    Releases the GIL: solver.core runs one call per thread on interleaved subsets of speeds.
+    """
     d1 = np.empty(1)
     d2 = np.empty((1, 1))
-    for j in prange(nv):
+    for j in range(start, speeds.shape[0], stride):
         wm, am, cm, _ = run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speeds[j],
                             spacing, ks, cs, h_target, 0.0, False, d1, d1, d1, d2, d2)
         w_max[j] = wm
         acc_max[j] = am
         c_min[j] = cm
-    return w_max, acc_max, c_min

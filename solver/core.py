@@ -28,8 +28,11 @@ interpolant through (w_mid, dw_mid/dt), so sampling does not limit its accuracy.
 from __future__ import annotations
 
 import math
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
 
+import numba
 import numpy as np
 
 from . import _kernel as _k
@@ -302,19 +305,50 @@ def simulate(*, EI, rhoA, span, n_axles, spacing, axle_mass, speed, model="mass"
     )
 
 
+def _n_threads():
+    try:
+        return max(1, min(int(numba.config.NUMBA_NUM_THREADS), len(os.sched_getaffinity(0))))
+    except AttributeError:  # no sched_getaffinity (macOS, Windows)
+        return max(1, min(int(numba.config.NUMBA_NUM_THREADS), os.cpu_count() or 1))
+
+
+_POOL = None
+
+
+def _pool():
+    global _POOL
+    if _POOL is None:
+        _POOL = ThreadPoolExecutor(max_workers=_n_threads(), thread_name_prefix="solver")
+    return _POOL
+
+
+def _run_speeds(s, flat):
+    """(w_max, acc_max, contact_min) for the 1-D speeds ``flat``: the GIL-free kernel on
+    interleaved subsets of the speeds, one per thread (a plain loop when one thread suffices)."""
+    h = s.h_target()
+    nv = flat.size
+    wmax = np.empty(nv)
+    amax = np.empty(nv)
+    cmin = np.empty(nv)
+    nth = min(_n_threads(), nv)
+
+    def part(j):
+        _k.run_many(s.code, s.n, s.N, s.span, s.rhoA, s.omega, s.zeta, s.mass, s.g, flat, j,
+                    nth, s.spacing, s.ks, s.cs, h, wmax, amax, cmin)
+
+    if nth == 1:
+        part(0)
+    else:
+        for f in [_pool().submit(part, j) for j in range(nth)]:
+            f.result()
+    return wmax, amax, cmin
+
+
 def _sweep_setup(s, speeds):
     arr = _speeds_array(speeds)
     s.check_steps(float(arr.min()))
     flat = np.ascontiguousarray(arr.ravel())
-    if flat.size == 1:
-        d = np.empty(1)
-        d2 = np.empty((1, 1))
-        res = _k.run(s.code, s.n, s.N, s.span, s.rhoA, s.omega, s.zeta, s.mass, s.g, flat[0],
-                     s.spacing, s.ks, s.cs, s.h_target(), 0.0, False, d, d, d, d2, d2)
-        one = [np.array([res[i]]).reshape(arr.shape) for i in range(3)]
-        return arr, one[0], one[1], one[2]
-    wmax, amax, cmin = _k.run_batch(s.code, s.n, s.N, s.span, s.rhoA, s.omega, s.zeta, s.mass,
-                                    s.g, flat, s.spacing, s.ks, s.cs, float(s.spp), s.omega_top)
+    wmax, amax, cmin = _run_speeds(s, flat)
     return arr, wmax.reshape(arr.shape), amax.reshape(arr.shape), cmin.reshape(arr.shape)
 
 
@@ -324,8 +358,8 @@ def sweep(*, EI, rhoA, span, n_axles, spacing, axle_mass, speeds, model="mass", 
     """DAF, peak midspan acceleration and minimum contact force for many speeds (batched).
 
     Same physical arguments and units as :func:`simulate` (paper Eq. 1-22); ``speeds`` [m/s] is an
-    array of any shape.  Speeds run in parallel (numba prange).  Returns SweepResult with arrays of
-    the shape of ``speeds``: daf [-] (Sec. 4 definition), acc_max [m/s^2] (max |acc_mid| over the
+    array of any shape.  Speeds run in parallel (GIL-free kernel, one thread per core).  Returns
+    SweepResult with arrays of the shape of ``speeds``: daf [-] (Sec. 4 definition), acc_max [m/s^2] (max |acc_mid| over the
     forced phase, at RK4 nodes), contact_min [N] (min over masses on the span and nodes).
     """
     s = _setup(EI, rhoA, span, n_axles, spacing, axle_mass, model, n_modes, damping,
