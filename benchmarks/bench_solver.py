@@ -90,7 +90,8 @@ a = time.perf_counter() - t
 t = time.perf_counter()
 sweep(**kw, speeds=np.array([30.0, 31.0]))
 b = time.perf_counter() - t
-print(f"simulate (incl. import) {a:.1f} s, sweep (parallel kernel) {b:.1f} s")
+print(f"simulate (incl. import) {a:.1f} s, sweep (threaded, same kernel) {b:.1f} s, "
+      f"total {a + b:.1f} s")
 """
 
 

@@ -34,6 +34,7 @@ from dataclasses import dataclass, replace
 
 import numba
 import numpy as np
+from scipy.optimize import minimize_scalar as _minimize_scalar
 
 from . import _kernel as _k
 
@@ -59,6 +60,9 @@ DEFAULT_STEPS_PER_PERIOD = 24
 MAX_STEPS = 5_000_000
 #: Standard gravity, m/s^2 (DAF, w_n are independent of it; contact forces scale with it).
 GRAVITY = 9.80665
+
+#: Brent's absolute speed tolerance in find_resonance, as a fraction of rtol * v.
+_XATOL_FRACTION = 0.5
 
 _MODELS = {"force": _k.MODEL_FORCE, "mass": _k.MODEL_MASS, "oscillator": _k.MODEL_OSC}
 
@@ -393,13 +397,13 @@ def find_resonance(*, EI, rhoA, span, n_axles, spacing, axle_mass, v_min, v_max,
     grid of ``n_grid`` speeds (default: step in ln v of min(0.03, 0.5/(N + l/l_m)), about a third
     of the width ~1.5/(N + l/l_m) of a train resonance peak, at least 9 points); the
     ``n_candidates`` best local maxima of the grid whose DAF is >= ``candidate_ratio`` times the
-    best are each refined by nested grids of 11 speeds inside their bracket [v_(i-1), v_(i+1)]
-    until the grid spacing is below rtol*v, then a parabola through the best point and its two
-    neighbours gives the speed (kept only if it is inside the bracket and not worse).  The
-    coarse grid runs at half the steps_per_period (min 8; it only ranks the grid points, DAF
-    error < 1e-3); every refined DAF and the returned one use the full steps_per_period.  The refined candidate with the
-    highest DAF wins, so a narrow peak missed by the coarse sampling cannot lock the search onto
-    a lower local peak.  All grids run batched (parallel).
+    best are each refined by Brent's bounded maximisation (scipy ``minimize_scalar``,
+    method="bounded", absolute tolerance rtol*v/2) inside their bracket [v_(i-1), v_(i+1)]; about
+    10 evaluations per candidate, candidates concurrently (one thread each).  The coarse grid runs
+    at half the steps_per_period (min 8; it only ranks the grid points, DAF error < 1e-3); every
+    refined DAF and the returned one use the full steps_per_period.  The refined candidate with
+    the highest DAF wins, so a narrow peak missed by the coarse sampling cannot lock the search
+    onto a lower local peak.  The coarse grid runs batched (parallel).
 
     Returns ResonanceResult(speed [m/s], daf [-], grid_speeds, grid_daf (every evaluation),
     coarse_speeds, coarse_daf, n_evaluations).
@@ -422,62 +426,48 @@ def find_resonance(*, EI, rhoA, span, n_axles, spacing, axle_mass, v_min, v_max,
 
     s_coarse = replace(s, spp=max(8, s.spp // 2))
 
-    def evaluate(v, setup=s):
-        _, wmax, _, _ = _sweep_setup(setup, v)
-        return wmax / setup.w_stat
-
     # coarse grid at half the time steps: it only has to rank the grid points
     vc = np.geomspace(v_min, v_max, n_grid)
-    dc = evaluate(vc, s_coarse)
+    dc = _run_speeds(s_coarse, vc)[0] / s.w_stat
     # local maxima of the coarse grid (ends included), best first
     idx = [i for i in range(n_grid)
            if (i == 0 or dc[i] >= dc[i - 1]) and (i == n_grid - 1 or dc[i] >= dc[i + 1])]
     idx.sort(key=lambda i: -dc[i])
     idx = [i for i in idx[:n_candidates] if dc[i] >= candidate_ratio * dc[idx[0]]]
     brackets = [(vc[max(i - 1, 0)], vc[min(i + 1, n_grid - 1)]) for i in idx]
-    n_inner = 11  # odd: the first level re-evaluates the coarse best point at full accuracy
-    all_v, all_d = [], []
-    finals = []
-    while brackets:
-        grids = [np.linspace(a, b, n_inner + 2)[1:-1] for a, b in brackets]
-        d_all = evaluate(np.concatenate(grids))
-        all_v.append(np.concatenate(grids))
-        all_d.append(d_all)
-        new = []
-        for j, (a, b) in enumerate(brackets):
-            xs = np.concatenate(([a], grids[j], [b]))
-            d = d_all[j * n_inner:(j + 1) * n_inner]
-            k = int(np.argmax(d)) + 1
-            spacing_ = xs[2] - xs[1]
-            if spacing_ <= rtol * xs[k]:
-                finals.append((xs[k - 1], xs[k + 1], xs[k], float(d[k - 1])))
-            else:
-                new.append((xs[k - 1], xs[k + 1]))
-        brackets = new
-    V, first = np.unique(np.concatenate(all_v), return_index=True)
-    D = np.concatenate(all_d)[first]
+
+    def refine(bracket):
+        """Brent's bounded maximisation of the full-accuracy DAF on one bracket."""
+        lo, hi = bracket
+        one, w1, a1, c1 = np.empty(1), np.empty(1), np.empty(1), np.empty(1)
+        h = s.h_target()
+        seen = []
+
+        def neg_daf(v):
+            one[0] = v
+            _k.run_many(s.code, s.n, s.N, s.span, s.rhoA, s.omega, s.zeta, s.mass, s.g, one,
+                        0, 1, s.spacing, s.ks, s.cs, h, w1, a1, c1)
+            seen.append((float(v), float(w1[0] / s.w_stat)))
+            return -seen[-1][1]
+
+        _minimize_scalar(neg_daf, bounds=(lo, hi), method="bounded",
+                         options={"xatol": _XATOL_FRACTION * rtol * lo, "maxiter": 200})
+        return seen
+
+    # one candidate per thread; each evaluation is a single GIL-free kernel call
+    if len(brackets) > 1 and _n_threads() > 1:
+        evaluations = list(_pool().map(refine, brackets))
+    else:
+        evaluations = [refine(br) for br in brackets]
     best_v, best_d = None, -np.inf
-    for a, b, vb, db in finals:
-        sel = (V >= a * (1 - 1e-12)) & (V <= b * (1 + 1e-12))
-        vs, ds_ = V[sel], D[sel]
-        v_star, d_star = vb, db
-        k = int(np.argmax(ds_))
-        if vs.size >= 3 and 0 < k < vs.size - 1:
-            x0, x1, x2 = vs[k - 1], vs[k], vs[k + 1]
-            y0, y1, y2 = ds_[k - 1], ds_[k], ds_[k + 1]
-            den = (x0 - x1) * (x0 - x2) * (x1 - x2)
-            A = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / den
-            B = (x2 * x2 * (y0 - y1) + x1 * x1 * (y2 - y0) + x0 * x0 * (y1 - y2)) / den
-            if A < 0:
-                xv = -B / (2 * A)
-                if x0 < xv < x2:
-                    dv = float(evaluate(np.array([xv]))[0])
-                    V = np.append(V, xv)
-                    D = np.append(D, dv)
-                    if dv >= db:
-                        v_star, d_star = float(xv), dv
-        if d_star > best_d:
-            best_v, best_d = v_star, d_star
+    for seen in evaluations:
+        for v_, d_ in seen:
+            if d_ > best_d:
+                best_v, best_d = v_, d_
+    allv = np.array([v_ for seen in evaluations for v_, _ in seen])
+    alld = np.array([d_ for seen in evaluations for _, d_ in seen])
+    V, first = np.unique(allv, return_index=True)
+    D = alld[first]
     order = np.argsort(V)
     return ResonanceResult(speed=float(best_v), daf=float(best_d), grid_speeds=V[order],
                            grid_daf=D[order], coarse_speeds=vc, coarse_daf=dc,
