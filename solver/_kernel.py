@@ -215,6 +215,7 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
     nodes), acc_max the max |midspan acceleration| at nodes, contact_min the minimum contact force
     of any mass on the span at nodes.  If store, fills the per-node history arrays (their length
     must equal the node count; p_out/z_out pre-filled with NaN by the caller).
+    Releases the GIL: solver.core runs speeds on several threads, one call per speed.
     """
     N = n_axles
     eta = 1.0 if model == MODEL_MASS else 0.0
@@ -379,20 +380,3 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
                 z[k] += h6 * (sz[k] + tzd[k])
                 zd[k] += h6 * (szd[k] + zdd[k])
     return w_max, acc_max, c_min, w_max_nodes
-
-
-@njit(cache=True, nogil=True)
-def run_many(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speeds, start, stride,
-             spacing, ks, cs, h_target, w_max, acc_max, c_min):
-    """Scalar outputs of run for speeds[start::stride] into the same entries of the outputs.
-
-    Releases the GIL: solver.core runs one call per thread on interleaved subsets of speeds.
-    """
-    d1 = np.empty(1)
-    d2 = np.empty((1, 1))
-    for j in range(start, speeds.shape[0], stride):
-        wm, am, cm, _ = run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speeds[j],
-                            spacing, ks, cs, h_target, 0.0, False, d1, d1, d1, d2, d2)
-        w_max[j] = wm
-        acc_max[j] = am
-        c_min[j] = cm

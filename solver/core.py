@@ -327,18 +327,22 @@ def _pool():
 
 
 def _run_speeds(s, flat):
-    """(w_max, acc_max, contact_min) for the 1-D speeds ``flat``: the GIL-free kernel on
-    interleaved subsets of the speeds, one per thread (a plain loop when one thread suffices)."""
+    """(w_max, acc_max, contact_min) for the 1-D speeds ``flat``: the GIL-free kernel, one call
+    per speed, on interleaved subsets of the speeds, one per thread (in this thread if one)."""
     h = s.h_target()
     nv = flat.size
     wmax = np.empty(nv)
     amax = np.empty(nv)
     cmin = np.empty(nv)
     nth = min(_n_threads(), nv)
+    d1 = np.empty(1)
+    d2 = np.empty((1, 1))
 
     def part(j):
-        _k.run_many(s.code, s.n, s.N, s.span, s.rhoA, s.omega, s.zeta, s.mass, s.g, flat, j,
-                    nth, s.spacing, s.ks, s.cs, h, wmax, amax, cmin)
+        for i in range(j, nv, nth):
+            wmax[i], amax[i], cmin[i], _ = _k.run(
+                s.code, s.n, s.N, s.span, s.rhoA, s.omega, s.zeta, s.mass, s.g, float(flat[i]),
+                s.spacing, s.ks, s.cs, h, 0.0, False, d1, d1, d1, d2, d2)
 
     if nth == 1:
         part(0)
@@ -439,15 +443,15 @@ def find_resonance(*, EI, rhoA, span, n_axles, spacing, axle_mass, v_min, v_max,
     def refine(bracket):
         """Brent's bounded maximisation of the full-accuracy DAF on one bracket."""
         lo, hi = bracket
-        one, w1, a1, c1 = np.empty(1), np.empty(1), np.empty(1), np.empty(1)
         h = s.h_target()
+        d1 = np.empty(1)
+        d2 = np.empty((1, 1))
         seen = []
 
         def neg_daf(v):
-            one[0] = v
-            _k.run_many(s.code, s.n, s.N, s.span, s.rhoA, s.omega, s.zeta, s.mass, s.g, one,
-                        0, 1, s.spacing, s.ks, s.cs, h, w1, a1, c1)
-            seen.append((float(v), float(w1[0] / s.w_stat)))
+            wm = _k.run(s.code, s.n, s.N, s.span, s.rhoA, s.omega, s.zeta, s.mass, s.g, float(v),
+                        s.spacing, s.ks, s.cs, h, 0.0, False, d1, d1, d1, d2, d2)[0]
+            seen.append((float(v), float(wm / s.w_stat)))
             return -seen[-1][1]
 
         _minimize_scalar(neg_daf, bounds=(lo, hi), method="bounded",
