@@ -108,14 +108,15 @@ def cold_compile():
     return out.stdout.strip() or out.stderr.strip()[-300:]
 
 
-def best_of(fn, repeat=7, number=5):
-    best = math.inf
+def median_of(fn, repeat=9, number=5):
+    """Median over ``repeat`` runs of the mean time of ``number`` calls (shared machine)."""
+    times = []
     for _ in range(repeat):
         t = time.perf_counter()
         for _ in range(number):
             out = fn()
-        best = min(best, (time.perf_counter() - t) / number)
-    return best, out
+        times.append((time.perf_counter() - t) / number)
+    return float(np.median(times)), out
 
 
 def main():
@@ -142,11 +143,11 @@ def main():
     print(f"first call in this process (numba cache load): simulate {t_c1:.2f} s, "
           f"sweep {t_c2:.2f} s, oscillator simulate {t_c3:.2f} s")
 
-    t_sim, r = best_of(lambda: simulate(**kw, speed=v))
-    t_sw, _ = best_of(lambda: sweep(**kw, speeds=np.array([v])))
+    t_sim, r = median_of(lambda: simulate(**kw, speed=v))
+    t_sw, _ = median_of(lambda: sweep(**kw, speeds=np.array([v])))
     ref = simulate(**kw, speed=v, steps_per_period=512).daf
     print(f"single simulation N={N}, 3 modes, l_m=0.3 l, beta={beta}, v/v_p=0.825: "
-          f"{t_sim * 1e3:.3f} ms (simulate, full history, {r.t.size} nodes), "
+          f"{t_sim * 1e3:.3f} ms (median; simulate, full history, {r.t.size} nodes), "
           f"{t_sw * 1e3:.3f} ms (sweep of 1 speed, scalars only)")
     print(f"  DAF = {r.daf:.7f}; converged (steps_per_period=512) = {ref:.7f}; "
           f"rel. diff = {abs(r.daf / ref - 1):.1e}; halved step: "
@@ -164,24 +165,28 @@ def main():
     cases = [(15, 0.3, 0.10, 0.884), (15, 0.3, 0.15, 0.831), (15, 0.3, 0.20, 0.785),
              (15, 0.6, 0.10, 0.921), (15, 0.6, 0.15, 0.889), (15, 0.6, 0.20, 0.851),
              (25, 0.3, 0.10, 0.874), (25, 0.3, 0.15, 0.824), (25, 0.3, 0.20, 0.775)]
-    t = time.perf_counter()
-    rows = []
-    n_eval = 0
-    for n_ax, rr, b, ap in cases:
-        vp = vp_of(rr)
-        res = find_resonance(EI=EI, rhoA=RHOA, span=L, n_axles=n_ax, spacing=rr * L,
-                             axle_mass=b * RHOA * L, v_min=0.6 * vp, v_max=1.1 * vp, rtol=1e-3)
-        rows.append((n_ax, rr, b, ap, res.speed / vp, res.daf))
-        n_eval += res.n_evaluations
-    t_p1 = time.perf_counter() - t
-    print(f"P1 (nine Table 1 peaks, rtol 1e-3 in speed): {t_p1:.3f} s, {n_eval} simulations")
+    def p1():
+        rows = []
+        n_eval = 0
+        for n_ax, rr, b, ap in cases:
+            vp = vp_of(rr)
+            res = find_resonance(EI=EI, rhoA=RHOA, span=L, n_axles=n_ax, spacing=rr * L,
+                                 axle_mass=b * RHOA * L, v_min=0.6 * vp, v_max=1.1 * vp,
+                                 rtol=1e-3)
+            rows.append((n_ax, rr, b, ap, res.speed / vp, res.daf))
+            n_eval += res.n_evaluations
+        return rows, n_eval
+
+    t_p1, (rows, n_eval) = median_of(p1, repeat=5, number=1)
+    print(f"P1 (nine Table 1 peaks, rtol 1e-3 in speed): {t_p1:.3f} s (median of 5), "
+          f"{n_eval} simulations")
     print("   N  l_m/l  beta  alpha_paper  alpha_here   diff    DAF")
     for n_ax, rr, b, ap, a, d in rows:
         print(f"  {n_ax:2d}  {rr:4.1f}  {b:5.2f}  {ap:10.3f}  {a:10.4f}  {a - ap:+.4f}  {d:.4f}")
 
     # Phase 2: one N = 15, 3-mode oscillator simulation beside the moving-mass one
     ks = (2.0 * OMEGA1) ** 2 * M  # Omega = sqrt(K_s/M)/omega_1 = 2
-    t_osc, ro = best_of(lambda: simulate(**kw, speed=v, model="oscillator",
+    t_osc, ro = median_of(lambda: simulate(**kw, speed=v, model="oscillator",
                                          suspension_stiffness=ks))
     print(f"oscillator N={N}, 3 modes, Omega=2: {t_osc * 1e3:.3f} ms "
           f"({t_osc / t_sim:.2f}x the moving-mass simulate), DAF = {ro.daf:.5f}")
