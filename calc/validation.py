@@ -9,7 +9,6 @@ recorded values drift. Regenerate with ``python -m calc.validation``.
 
 from __future__ import annotations
 
-import math
 from typing import NamedTuple
 
 from calc import equations as eq
@@ -42,12 +41,12 @@ TOOL_TABLE1: tuple[float, ...] = (
     0.8755,
     0.8248,
     0.7821,
-    0.9157,
+    0.9156,
     0.8827,
-    0.8527,
-    0.8673,
+    0.8528,
+    0.8674,
     0.8169,
-    0.7739,
+    0.7740,
 )
 """This tool's alpha_true for the rows of PAPER_TABLE1 (recorded by compute_table1())."""
 
