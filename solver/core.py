@@ -34,7 +34,6 @@ from dataclasses import dataclass, replace
 
 import numba
 import numpy as np
-from scipy.optimize import minimize_scalar as _minimize_scalar
 
 from . import _kernel as _k
 
@@ -391,6 +390,62 @@ def daf_spectrum(*, EI, rhoA, span, n_axles, spacing, axle_mass, speeds, model="
                  suspension_damping=suspension_damping, gravity=gravity).daf
 
 
+def _brent_min(f, a, b, xatol, maxiter=200):
+    """Minimise f on [a, b] by Brent's method (golden section with parabolic steps).
+
+    Brent, "Algorithms for Minimization without Derivatives" (1973), ch. 5. Written here rather
+    than imported: scipy.optimize costs ~0.25 s of import time on every CLI run.
+    """
+    golden = 0.5 * (3.0 - math.sqrt(5.0))
+    sqrt_eps = math.sqrt(2.2e-16)
+    x = w = v = a + golden * (b - a)
+    fx = fw = fv = f(x)
+    d = e = 0.0
+    for _ in range(maxiter):
+        m = 0.5 * (a + b)
+        tol = sqrt_eps * abs(x) + xatol / 3.0
+        t2 = 2.0 * tol
+        if abs(x - m) <= t2 - 0.5 * (b - a):
+            break
+        parabolic = False
+        if abs(e) > tol:
+            r = (x - w) * (fx - fv)
+            q = (x - v) * (fx - fw)
+            p = (x - v) * q - (x - w) * r
+            q = 2.0 * (q - r)
+            if q > 0.0:
+                p = -p
+            q = abs(q)
+            e_prev, e = e, d
+            if abs(p) < abs(0.5 * q * e_prev) and q * (a - x) < p < q * (b - x):
+                d = p / q
+                u = x + d
+                if (u - a) < t2 or (b - u) < t2:
+                    d = tol if x < m else -tol
+                parabolic = True
+        if not parabolic:
+            e = (b - x) if x < m else (a - x)
+            d = golden * e
+        u = x + (d if abs(d) >= tol else (tol if d > 0 else -tol))
+        fu = f(u)
+        if fu <= fx:
+            if u < x:
+                b = x
+            else:
+                a = x
+            v, fv, w, fw, x, fx = w, fw, x, fx, u, fu
+        else:
+            if u < x:
+                a = u
+            else:
+                b = u
+            if fu <= fw or w == x:
+                v, fv, w, fw = w, fw, u, fu
+            elif fu <= fv or v == x or v == w:
+                v, fv = u, fu
+    return x
+
+
 def find_resonance(*, EI, rhoA, span, n_axles, spacing, axle_mass, v_min, v_max, model="mass",
                    n_modes=3, damping=0.0, rtol=1e-3, steps_per_period=DEFAULT_STEPS_PER_PERIOD,
                    n_grid=None, n_candidates=2, candidate_ratio=0.8, suspension_stiffness=None,
@@ -401,8 +456,8 @@ def find_resonance(*, EI, rhoA, span, n_axles, spacing, axle_mass, v_min, v_max,
     grid of ``n_grid`` speeds (default: step in ln v of min(0.03, 0.5/(N + l/l_m)), about a third
     of the width ~1.5/(N + l/l_m) of a train resonance peak, at least 9 points); the
     ``n_candidates`` best local maxima of the grid whose DAF is >= ``candidate_ratio`` times the
-    best are each refined by Brent's bounded maximisation (scipy ``minimize_scalar``,
-    method="bounded", absolute tolerance rtol*v/2) inside their bracket [v_(i-1), v_(i+1)]; about
+    best are each refined by Brent's bounded maximisation (``_brent_min``, absolute
+    tolerance rtol*v/2) inside their bracket [v_(i-1), v_(i+1)]; about
     10 evaluations per candidate, candidates concurrently (one thread each).  The coarse grid runs
     at half the steps_per_period (min 8; it only ranks the grid points, DAF error < 1e-3); every
     refined DAF and the returned one use the full steps_per_period.  The refined candidate with
@@ -454,8 +509,7 @@ def find_resonance(*, EI, rhoA, span, n_axles, spacing, axle_mass, v_min, v_max,
             seen.append((float(v), float(wm / s.w_stat)))
             return -seen[-1][1]
 
-        _minimize_scalar(neg_daf, bounds=(lo, hi), method="bounded",
-                         options={"xatol": _XATOL_FRACTION * rtol * lo, "maxiter": 200})
+        _brent_min(neg_daf, lo, hi, xatol=_XATOL_FRACTION * rtol * lo)
         return seen
 
     # one candidate per thread; each evaluation is a single GIL-free kernel call
