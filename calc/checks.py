@@ -204,6 +204,7 @@ def run_checks(
             )
         # refine the governing peak's speed and DAF (the grid may straddle it)
         i_max = int(np.argmax(daf))
+        v_grid_max = float(speeds[i_max])  # the grid's maximum (a peak, or an end of the range)
         dv = speeds[min(i_max + 1, n_pts - 1)] - speeds[max(i_max - 1, 0)]
         ref = solver.find_resonance(
             **args,
@@ -216,6 +217,14 @@ def run_checks(
         v_peak, daf_peak = float(ref.speed), float(ref.daf)
         if daf_peak < daf[i_max]:
             v_peak, daf_peak = float(speeds[i_max]), float(daf[i_max])
+        else:  # add the refined peak to the sweep: acceleration and contact peak there too
+            at = solver.sweep(**args, speeds=np.array([v_peak]), model="mass", n_modes=n_acc)
+            k_ins = int(np.searchsorted(speeds, v_peak))
+            speeds = np.insert(speeds, k_ins, v_peak)
+            daf = np.insert(daf, k_ins, float(at.daf[0]))
+            acc = np.insert(acc, k_ins, float(at.acc_max[0]))
+            cmin = np.insert(cmin, k_ins, float(at.contact_min[0]))
+            n_pts += 1
 
     # -- 1. resonance in range -----------------------------------------------------------------
     res_speeds: dict[int, tuple[float, str]] = {}
@@ -269,7 +278,7 @@ def run_checks(
     # -- 2. governing resonance ----------------------------------------------------------------
     j_sw, ratio_sw = _nearest_harmonic(v_peak, vres)
     primary_cancelled = any(h.j == 1 and h.cancelled for h in harmonics)
-    is_peak = any(abs(p.speed - float(speeds[i_max])) < 1e-12 for p in peaks)
+    is_peak = any(abs(p.speed - v_grid_max) < 1e-12 for p in peaks)
     parts = [
         f"highest DAF {daf_peak:.3f} at {ms_to_kmh(v_peak):.1f} km/h, nearest closed-form"
         f" harmonic j = {j_sw} (v/v_res,j = {ratio_sw:.3f})"

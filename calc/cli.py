@@ -114,7 +114,14 @@ def summary(res) -> str:  # type: ignore[no-untyped-def]
     else:
         lines.append("  sweep: not run (closed form only)")
     for ch in res.checks:
-        lines.append(f"  check {ch.name}: {'PASS' if ch.passed else 'FAIL'} ({ch.note})")
+        lines.append(f"  check {ch.status:<4} {ch.name}: {ch.note}")
+    if res.passed is not None:
+        failed = [c.name for c in res.checks if not c.informative and not c.passed]
+        lines.append(
+            "  verdict: PASS - all verifications pass"
+            if res.passed
+            else f"  verdict: FAIL - {', '.join(failed)}"
+        )
     for w in res.warnings:
         lines.append(f"  warning [{w.code}]: {w.message}")
     return "\n".join(lines)
