@@ -237,6 +237,16 @@ def _warnings(inp: BridgeInput, cf: dict[str, Any], damping: DampingInfo) -> lis
                 ),
             )
         )
+    if tr.n_axles == 1:
+        out.append(
+            Advisory(
+                code="single_mass",
+                message=(
+                    "a single mass gives no periodic excitation: v_p,j and v_res,j are the speeds at"
+                    " which a train of this spacing would resonate, not resonances of this load."
+                ),
+            )
+        )
     fits = math.floor(b.span / tr.spacing) + 1
     if tr.n_axles < fits:
         out.append(
@@ -453,6 +463,8 @@ def _confirm(
     tell(1.0, "done")
 
     a_true = float(peak.speed) / vp
+    edge = 2.0 * RTOL
+    peak_inside = lo * (1 + edge) < float(peak.speed) < hi * (1 - edge)
 
     def pct(x: float, ref: float) -> float:
         return 100.0 * (x - ref) / ref
@@ -466,6 +478,7 @@ def _confirm(
     return Confirmation(
         alpha_true=a_true,
         v_true=float(peak.speed),
+        peak_inside=peak_inside,
         v_true_kmh=eq.ms_to_kmh(float(peak.speed)),
         daf_true=float(peak.daf),
         daf_at_v_res=histories[1].daf,
@@ -529,6 +542,19 @@ def check_bridge(
         confirmation = _confirm(model, cf, damping, progress) if do_confirm else None
     except ValueError as exc:  # the solver refuses (e.g. a run above its step cap)
         raise InputError(f"{source}: the numerical confirmation cannot run: {exc}") from None
+    if confirmation is not None and not confirmation.peak_inside:
+        c = confirmation
+        warnings.append(
+            Advisory(
+                code="no_primary_peak",
+                message=(
+                    f"the moving-mass DAF has no peak inside the searched range"
+                    f" {c.settings.v_min:.3g}-{c.settings.v_max:.3g} m/s: its maximum sits at the end,"
+                    f" v = {c.v_true:.3g} m/s, so alpha_true = {c.alpha_true:.4f} is not a resonance"
+                    " (a single mass, or a cancelled primary resonance); Eq. (26) is not confirmed."
+                ),
+            )
+        )
     omega_s = None
     if model.train.suspension_stiffness is not None:
         omega_s = eq.omega_ratio(

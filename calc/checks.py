@@ -109,6 +109,7 @@ APPLICABILITY_CODES = frozenset(
         "few_masses",
         "primary_cancelled",
         "suspension_soft",
+        "no_primary_peak",
     }
 )
 """Warning codes that put an input outside the range where the paper validated Eq. (26)."""

@@ -384,6 +384,14 @@ class Confirmation(_Result):
 
     alpha_true: float = Field(description="v_true / v_p of the primary moving-mass resonance.")
     v_true: float = Field(description="Speed of the primary moving-mass DAF peak [m/s].")
+    peak_inside: bool = Field(
+        default=True,
+        description=(
+            "False when the DAF maximum sits at an end of the searched range: then there is no"
+            " primary resonance peak (one mass, or a cancelled primary) and alpha_true is no"
+            " resonance."
+        ),
+    )
     v_true_kmh: float
     daf_true: float
     daf_at_v_res: float
