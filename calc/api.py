@@ -324,12 +324,6 @@ def _warnings(inp: BridgeInput, cf: dict[str, Any], damping: DampingInfo) -> lis
     return out
 
 
-def _default_steps(fn: Any) -> int:
-    import inspect
-
-    return int(inspect.signature(fn).parameters["steps_per_period"].default)
-
-
 def _thin(t: Any, w: Any, n: int) -> tuple[list[float], list[float]]:
     import numpy as np
 
@@ -355,7 +349,7 @@ def _confirm(
     args = solver_args(inp)
     z_m, z_f = damping.zeta_mass, damping.zeta_force
     vp = cf["v_p"]
-    steps = _default_steps(solver.find_resonance)
+    steps = solver.DEFAULT_STEPS_PER_PERIOD
     lo = 0.8 * min(cf["alpha"], cf["alpha_mean"]) * vp
     hi = 1.05 * vp
 
@@ -364,40 +358,22 @@ def _confirm(
             progress(frac, what)
 
     tell(0.0, "primary moving-mass peak")
+    mass_peak = dict(args, model="mass", rtol=RTOL, damping=z_m)
     peak = solver.find_resonance(
-        **args,
-        v_min=lo,
-        v_max=hi,
-        model="mass",
-        n_modes=n_modes,
-        rtol=RTOL,
-        steps_per_period=steps,
-        damping=z_m,
+        **mass_peak, v_min=lo, v_max=hi, n_modes=n_modes, steps_per_period=steps
     )
     tell(0.2, "convergence: half time step")
     # The convergence runs re-locate the same peak, searched within CONVERGENCE_BRACKET of it.
     v0 = float(peak.speed)
-    near = (max(lo, v0 / (1 + CONVERGENCE_BRACKET)), min(hi, v0 * (1 + CONVERGENCE_BRACKET)))
+    near = dict(
+        v_min=max(lo, v0 / (1 + CONVERGENCE_BRACKET)), v_max=min(hi, v0 * (1 + CONVERGENCE_BRACKET))
+    )
     peak_dt = solver.find_resonance(
-        **args,
-        v_min=near[0],
-        v_max=near[1],
-        model="mass",
-        n_modes=n_modes,
-        rtol=RTOL,
-        steps_per_period=2 * steps,
-        damping=z_m,
+        **mass_peak, **near, n_modes=n_modes, steps_per_period=2 * steps
     )
     tell(0.4, "convergence: two more modes")
     peak_m = solver.find_resonance(
-        **args,
-        v_min=near[0],
-        v_max=near[1],
-        model="mass",
-        n_modes=min(n_modes + 2, 50),
-        rtol=RTOL,
-        steps_per_period=steps,
-        damping=z_m,
+        **mass_peak, **near, n_modes=min(n_modes + 2, 50), steps_per_period=steps
     )
     tell(0.6, "DAF spectra")
     speeds = np.linspace(SPECTRUM_RANGE[0] * vp, SPECTRUM_RANGE[1] * vp, SPECTRUM_POINTS)

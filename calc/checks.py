@@ -72,8 +72,10 @@ def acceleration_limit(inp: BridgeInput) -> tuple[float, str]:
     )
 
 
-def _peaks(speeds: Any, daf: Any) -> list[int]:
-    """Indices of local maxima standing PEAK_PROMINENCE above the lower of their two valleys."""
+def _peaks(daf: Any) -> list[int]:
+    """Indices of local DAF maxima that stand PEAK_PROMINENCE (relative) above the higher of
+    their two neighbouring valleys; a maximum at an end of the range needs it above its one valley.
+    """
     n = len(daf)
     idx = []
     for i in range(n):
@@ -192,7 +194,7 @@ def run_checks(
         cmin = np.asarray(sw.contact_min)
 
         peaks = []
-        for i in _peaks(speeds, daf):
+        for i in _peaks(daf):
             j, ratio = _nearest_harmonic(float(speeds[i]), vres)
             peaks.append(
                 SweepPeak(
