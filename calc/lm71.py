@@ -113,14 +113,33 @@ def _maximise(
     n_samp = 2 * degree + 1
     t = np.cos(np.pi * (np.arange(n_samp) + 0.5) / n_samp)  # Chebyshev nodes in (-1, 1)
     width = breaks[-1] - breaks[0]
+    npoly = np.polynomial.polynomial
     for a, b in zip(breaks[:-1], breaks[1:], strict=True):
         if b - a <= 1e-12 * max(width, 1.0):
             continue
-        s = 0.5 * (a + b) + 0.5 * (b - a) * t
-        poly = np.polynomial.Polynomial.fit(s, effect(s), degree, domain=[a, b])
-        roots = poly.deriv().roots()
-        real = roots[np.abs(roots.imag) <= 1e-9 * (b - a)].real
-        cands.append(real[(real > a) & (real < b)])
+        mid, half = 0.5 * (a + b), 0.5 * (b - a)
+        coef = npoly.polyfit(t, effect(mid + half * t), degree)  # exact: effect is this polynomial
+        der = npoly.polyder(coef)
+        scale = np.max(np.abs(der))
+        if scale == 0.0:
+            continue
+        # Drop leading coefficients that are rounding noise (they cancel between axles on the two
+        # halves); kept, they put a spurious huge root in the companion matrix and spoil the rest.
+        while der.size > 1 and abs(der[-1]) <= 1e-12 * scale:
+            der = der[:-1]
+        if der.size < 2:
+            continue
+        # Real parts of all roots (extra candidates cost nothing: each is evaluated exactly),
+        # polished by Newton steps on the derivative.
+        r = npoly.polyroots(der).real
+        r = r[np.abs(r) <= 1.0 + 1e-6]
+        der2 = npoly.polyder(der)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            for _ in range(3):
+                step = npoly.polyval(r, der) / npoly.polyval(r, der2)
+                r = np.where(np.isfinite(step), r - step, r)
+        r = r[np.abs(r) < 1.0]
+        cands.append(mid + half * r)
     s_all = np.concatenate(cands)
     order = np.argsort(s_all, kind="stable")
     s_all = s_all[order]
