@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from calc.lm71 import (
     lm71_centred_moment,
@@ -280,3 +282,19 @@ def test_static_midspan_deflection_matches_calc_static_for_regular_trains(n, rat
 def test_static_midspan_effects_bad_input(positions, loads, match):
     with pytest.raises(ValueError, match=f"^{match}"):
         static_midspan_effects(positions, loads, 20.0, EI)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    gaps=st.lists(st.floats(0.3, 30.0), min_size=0, max_size=15),
+    loads=st.lists(st.floats(1e3, 3e5), min_size=16, max_size=16),
+    L=st.floats(1.0, 80.0),
+    s=st.lists(st.floats(0.0, 1.0), min_size=20, max_size=20),
+)
+def test_no_train_position_exceeds_the_maxima(gaps, loads, L, s):
+    p = np.r_[0.0, np.cumsum(gaps)]
+    P = np.array(loads[: p.size])
+    r = static_midspan_effects(p, P, L, EI)
+    pos = p.min() + np.array(s) * (p.max() + L - p.min())
+    assert np.all(eta(pos[:, None] - p, L, "M") @ P <= r.moment * (1 + 1e-12))
+    assert np.all(eta(pos[:, None] - p, L, "w") @ P <= r.deflection * (1 + 1e-12))
