@@ -40,6 +40,7 @@ DIMENSIONS: dict[str, tuple[str, str, str]] = {
     "speed": ("[length] / [time]", "m/s", "350 km/h"),
     "flexural_rigidity": ("[mass] * [length] ** 3 / [time] ** 2", "N*m^2", "2.4e7 kN*m^2"),
     "mass_per_length": ("[mass] / [length]", "kg/m", "15 t/m"),
+    "force": ("[mass] * [length] / [time] ** 2", "N", "170 kN"),
     "stiffness": ("[mass] / [time] ** 2", "N/m", "1.5e5 kN/m"),
     "damping_coefficient": ("[mass] / [time]", "N*s/m", "20 kN*s/m"),
     "acceleration": ("[length] / [time] ** 2", "m/s^2", "3.5 m/s^2"),

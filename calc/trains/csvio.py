@@ -1,0 +1,130 @@
+"""Read a train's axle list from a CSV file (units in the header or in the cells).
+
+Columns (case-insensitive, any order): ``position`` and exactly one of ``load`` or ``mass``. A
+column name may carry its unit: ``position_m``, ``position [m]``, ``position (mm)``, ``load_kN``,
+``load [N]``, ``mass_t``, ``mass [kg]``. A cell may carry its own unit instead (``"3 m"``,
+``"170 kN"``, ``"17 t"``), converted with :func:`calc.units.to_si`; a plain number in a column
+without a unit is SI (m, N, kg), as everywhere in bridge-check. Lines starting with ``#`` and
+blank lines are ignored. Errors are one-line TrainError (ValueError) messages naming the file,
+the row (line number) or the column.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import os
+import re
+
+from calc.trains._train import Train, TrainError, from_axles
+from calc.units import to_si
+
+__all__ = ["HEADER_UNITS", "read_axles_csv", "parse_axles_csv"]
+
+HEADER_UNITS: dict[str, dict[str, float]] = {
+    "position": {"m": 1.0, "cm": 1e-2, "mm": 1e-3},
+    "load": {"n": 1.0, "kn": 1e3, "mn": 1e6},
+    "mass": {"kg": 1.0, "t": 1e3},
+}
+"""Units accepted in a column name -> factor to SI (metres, newtons, kilograms)."""
+
+_KIND = {"position": "length", "load": "force", "mass": "mass"}
+_HEADER = re.compile(
+    r"\s*(?P<name>[a-z]+)\s*(?:_\s*(?P<u1>[a-z]+)|\[\s*(?P<u2>[a-z]+)\s*\]|\(\s*(?P<u3>[a-z]+)\s*\))?\s*"
+)
+
+
+def _column(raw: str, where: str) -> tuple[str, float | None]:
+    m = _HEADER.fullmatch(raw.lower())
+    if not m or m["name"] not in HEADER_UNITS:
+        raise TrainError(
+            f"{where}: unknown column '{raw.strip()}'; expected position and load or mass,"
+            " e.g. position_m, load_kN"
+        )
+    name = m["name"]
+    unit = m["u1"] or m["u2"] or m["u3"]
+    if unit is None:
+        return name, None
+    if unit not in HEADER_UNITS[name]:
+        allowed = ", ".join(HEADER_UNITS[name])
+        raise TrainError(f"{where}: unit '{unit}' of column '{raw.strip()}' is not one of {allowed}")
+    return name, HEADER_UNITS[name][unit]
+
+
+def _cell(text: str, name: str, factor: float | None, where: str) -> float:
+    t = text.strip()
+    if not t:
+        raise TrainError(f"{where}: empty {name}")
+    try:
+        v = float(t)
+    except ValueError:
+        try:
+            return to_si(t, _KIND[name])
+        except ValueError as e:
+            raise TrainError(f"{where}: {name} {e}") from None
+    return v * (factor if factor is not None else 1.0)
+
+
+def parse_axles_csv(text: str, name: str = "user train", source: str = "CSV") -> Train:
+    """Parse CSV text (see the module docstring) into a validated Train."""
+    rows = [
+        (n, r)
+        for n, r in enumerate(csv.reader(io.StringIO(text)), start=1)
+        if r and any(c.strip() for c in r) and not r[0].lstrip().startswith("#")
+    ]
+    if not rows:
+        raise TrainError(f"{source}: no header row (position and load or mass)")
+    hline, header = rows[0]
+    cols = [_column(h, f"{source} line {hline}") for h in header]
+    names = [c[0] for c in cols]
+    for nm in set(names):
+        if names.count(nm) > 1:
+            raise TrainError(f"{source} line {hline}: column '{nm}' appears twice")
+    if "position" not in names:
+        raise TrainError(f"{source} line {hline}: missing column 'position' (e.g. position_m)")
+    if ("load" in names) == ("mass" in names):
+        raise TrainError(
+            f"{source} line {hline}: give exactly one of the columns 'load' or 'mass'"
+        )
+    if len(rows) == 1:
+        raise TrainError(f"{source}: no axle rows after the header")
+    values: dict[str, list[float]] = {nm: [] for nm in names}
+    for line, r in rows[1:]:
+        where = f"{source} line {line}"
+        if len(r) != len(cols):
+            raise TrainError(f"{where}: {len(r)} cells, expected {len(cols)}")
+        for (nm, factor), cell in zip(cols, r, strict=True):
+            values[nm].append(_cell(cell, nm, factor, where))
+    try:
+        return from_axles(
+            values["position"],
+            loads=values.get("load"),
+            masses=values.get("mass"),
+            name=name,
+            source=source,
+        )
+    except TrainError as e:  # "axle i" is the i-th data row: name the file too
+        raise TrainError(f"{source}: {e} (axle 0 is the first data row)") from None
+
+
+def read_axles_csv(path: str | os.PathLike[str], name: str | None = None) -> Train:
+    """Read a Train from a CSV file of axles (see the module docstring for the format).
+
+    path: the CSV file; name: display name (default: the file name without its extension).
+    Raises TrainError (ValueError) with a one-line message for a missing or unreadable file,
+    missing or unknown columns and bad cells (with the line number).
+    """
+    p = os.fspath(path)
+    label = os.path.basename(p)
+    try:
+        with open(p, encoding="utf-8-sig", newline="") as f:
+            text = f.read()
+    except FileNotFoundError:
+        raise TrainError(f"axle file '{p}' not found") from None
+    except IsADirectoryError:
+        raise TrainError(f"axle file '{p}' is a directory") from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise TrainError(f"axle file '{p}' cannot be read: {e}") from None
+    return parse_axles_csv(
+        text, name=name or os.path.splitext(label)[0], source=f"axle file {label}"
+    )
