@@ -120,3 +120,110 @@ def static_max(n_axles: int, spacing_ratio: float) -> StaticMax:
         deflection=f,
         best_by_count=dict(sorted(best_by_count.items())),
     )
+
+
+@dataclass(frozen=True)
+class StaticMaxAxles:
+    """Static position of maximum midspan deflection of any axle list (SI, metres and newtons).
+
+    The train runs from the support at x = 0 towards x = l; axle i (``positions[i]`` metres behind
+    the leading axle) is at x = lead_position - positions[i].
+    """
+
+    lead_position: float
+    """Position x of the leading axle from the entry support [m] in that position."""
+    deflection_EI: float
+    """Maximum midspan deflection times EI [N m^3] (divide by EI [N m^2] for metres, down)."""
+    on_span: tuple[int, ...]
+    """Indices of the axles on the span in that position (0 = leading axle)."""
+    x_on_span: tuple[float, ...]
+    """Positions x [m] from the entry support of those axles."""
+    load_on_span: float
+    """Sum of the loads of those axles [N]."""
+    mass_on_span: float
+    """Sum of the masses of those axles [kg] (the k-form mass of the generalised Eq. 25)."""
+
+    @property
+    def k(self) -> int:
+        """Number of axles on the span in that position [-]."""
+        return len(self.on_span)
+
+
+def static_max_axles(positions, loads, span: float, masses=None) -> StaticMaxAxles:
+    """Exact train position of maximum static midspan deflection for ANY axle list.
+
+    positions: axle positions behind the leading axle [m] (sorted, leading axle first); loads:
+    axle loads [N] (> 0); span: l [m]; masses: axle masses [kg] (default loads / G). The midspan
+    influence line P a (3 l^2 - 4 a^2)/48 (a <= l/2, symmetric) makes the deflection a cubic of
+    the lead position s between the breakpoints s = x_i, x_i + l/2, x_i + l; each cubic is
+    maximised exactly (ends and stationary points), as in :func:`static_max`. Ties within 1e-9
+    relative go to the position with more axles on the span (the paper's definition of k).
+    For equal loads at equal spacing it reproduces :func:`static_max`.
+    """
+    import numpy as np
+
+    from calc.equations import G
+
+    x = np.asarray(positions, dtype=float)
+    P = np.asarray(loads, dtype=float)
+    if x.ndim != 1 or x.size == 0 or P.shape != x.shape:
+        raise ValueError("positions and loads must be non-empty 1-D lists of the same length")
+    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(P)) and np.all(P > 0)):
+        raise ValueError("positions must be finite and loads finite and > 0")
+    if np.any(np.diff(x) < 0):
+        raise ValueError("positions must increase from the leading axle")
+    if not (isinstance(span, (int, float)) and math.isfinite(span) and span > 0):
+        raise ValueError(f"span must be a positive finite number, got {span!r}")
+    M = P / G if masses is None else np.asarray(masses, dtype=float)
+    if M.shape != x.shape:
+        raise ValueError("masses must have one value per axle")
+    # Normalised: u = a / l, loads / max load; deflection unit = P_max l^3 / 48.
+    c = (x - x[0]) / span
+    w = P / P.max()
+    breaks = np.unique(np.concatenate([c, c + 0.5, c + 1.0]))
+    s_a, s_b = breaks[:-1], breaks[1:]
+    keep = s_b - s_a > 0.0
+    s_a, s_b = s_a[keep], s_b[keep]
+    # On each interval, with t = s - s_a: a_i = p t + q, p = +1 (left half) or -1 (right half,
+    # using l - a), q = its value at t = 0. g = 3 a - 4 a^3 -> coefficients of t^3, t^2, t.
+    u_mid = 0.5 * (s_a + s_b)[:, None] - c[None, :]
+    on = (u_mid > 0.0) & (u_mid < 1.0)
+    left = u_mid <= 0.5
+    u_a = s_a[:, None] - c[None, :]
+    p = np.where(left, 1.0, -1.0)
+    q = np.where(left, u_a, 1.0 - u_a)
+    ww = np.where(on, w[None, :], 0.0)
+    A3 = (ww * (-4.0 * p**3)).sum(axis=1)
+    A2 = (ww * (-12.0 * p * p * q)).sum(axis=1)
+    A1 = (ww * (3.0 * p - 12.0 * p * q * q)).sum(axis=1)
+    # Roots of 3 A3 t^2 + 2 A2 t + A1 = 0 inside [0, s_b - s_a].
+    a, b, c0 = 3.0 * A3, 2.0 * A2, A1
+    width = s_b - s_a
+    cands = [s_a, s_b]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        disc = b * b - 4.0 * a * c0
+        r = np.sqrt(np.where(disc >= 0.0, disc, np.nan))
+        quad = np.abs(a) > 1e-14
+        for sign in (1.0, -1.0):
+            t = np.where(quad, (-b + sign * r) / (2.0 * a), -c0 / b)
+            ok = np.isfinite(t) & (t > 0.0) & (t < width)
+            cands.append(s_a[ok] + t[ok])
+    s_all = np.unique(np.concatenate(cands))
+    U = s_all[:, None] - c[None, :]
+    onspan = (U > _EDGE) & (U < 1.0 - _EDGE)
+    Um = np.minimum(U, 1.0 - U)
+    f = np.where(onspan, w[None, :] * Um * (3.0 - 4.0 * Um * Um), 0.0).sum(axis=1)
+    counts = onspan.sum(axis=1)
+    fmax = f.max()
+    tied = np.flatnonzero(f >= fmax * (1.0 - 1e-9))
+    best = tied[np.argmax(counts[tied])]  # most axles among the (near-)equal maxima
+    idx = np.flatnonzero(onspan[best])
+    s = float(s_all[best])
+    return StaticMaxAxles(
+        lead_position=s * span,
+        deflection_EI=float(f[best]) * float(P.max()) * span**3 / 48.0,
+        on_span=tuple(int(i) for i in idx),
+        x_on_span=tuple(float(v) for v in (s - c[idx]) * span),
+        load_on_span=float(P[idx].sum()),
+        mass_on_span=float(M[idx].sum()),
+    )

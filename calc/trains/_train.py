@@ -135,7 +135,9 @@ def from_axles(
     if (loads is None) == (masses is None):
         raise TrainError("give either loads [N] or masses [kg] for the axles, not both or neither")
     what = "load" if loads is not None else "mass"
-    p = _as_vector(loads if loads is not None else masses, "loads" if loads is not None else "masses")
+    p = _as_vector(
+        loads if loads is not None else masses, "loads" if loads is not None else "masses"
+    )
     if p.size != x.size:
         raise TrainError(f"{x.size} positions but {p.size} {what} values")
     xs, ps = x.tolist(), p.tolist()  # Python floats, so messages print 3.0 and not np.float64

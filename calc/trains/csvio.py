@@ -47,7 +47,9 @@ def _column(raw: str, where: str) -> tuple[str, float | None]:
         return name, None
     if unit not in HEADER_UNITS[name]:
         allowed = ", ".join(HEADER_UNITS[name])
-        raise TrainError(f"{where}: unit '{unit}' of column '{raw.strip()}' is not one of {allowed}")
+        raise TrainError(
+            f"{where}: unit '{unit}' of column '{raw.strip()}' is not one of {allowed}"
+        )
     return name, HEADER_UNITS[name][unit]
 
 
@@ -83,9 +85,7 @@ def parse_axles_csv(text: str, name: str = "user train", source: str = "CSV") ->
     if "position" not in names:
         raise TrainError(f"{source} line {hline}: missing column 'position' (e.g. position_m)")
     if ("load" in names) == ("mass" in names):
-        raise TrainError(
-            f"{source} line {hline}: give exactly one of the columns 'load' or 'mass'"
-        )
+        raise TrainError(f"{source} line {hline}: give exactly one of the columns 'load' or 'mass'")
     if len(rows) == 1:
         raise TrainError(f"{source}: no axle rows after the header")
     values: dict[str, list[float]] = {nm: [] for nm in names}
