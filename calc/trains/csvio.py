@@ -103,8 +103,14 @@ def parse_axles_csv(text: str, name: str = "user train", source: str = "CSV") ->
             name=name,
             source=source,
         )
-    except TrainError as e:  # "axle i" is the i-th data row: name the file too
-        raise TrainError(f"{source}: {e} (axle 0 is the first data row)") from None
+    except TrainError as e:  # "axle i" is the i-th data row: give its line number too
+        lines = [line for line, _ in rows[1:]]
+        msg = re.sub(
+            r"\baxle (\d+)\b",
+            lambda m: f"axle {m[1]} (line {lines[int(m[1])]})" if int(m[1]) < len(lines) else m[0],
+            str(e),
+        )
+        raise TrainError(f"{source}: {msg}") from None
 
 
 def read_axles_csv(path: str | os.PathLike[str], name: str | None = None) -> Train:
