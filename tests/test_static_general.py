@@ -119,3 +119,15 @@ def test_rejects_bad_input():
                  ([1, 0], [1, 1], 10.0), ([0, 1], [1, 1], 0.0), ([0, np.nan], [1, 1], 10.0)]:  # fmt: skip
         with pytest.raises(ValueError):
             static_max_axles(*args)
+
+
+def test_exact_tie_goes_to_more_axles():
+    # A lone axle P at midspan gives 1.0 P l^3/48EI; far behind it, two axles Q = P/1.136 at
+    # 0.6 l give 2 Q 0.2 (3 - 4 0.2^2) = 1.136 Q = the same at 0.2 l / 0.8 l. The paper's k is
+    # "the maximum number of objects ... that will cause the maximum static deflection": 2.
+    span, P = 10.0, 1.0e5
+    Q = P / 1.136
+    st = static_max_axles([0.0, 20.0, 26.0], [P, Q, Q], span)
+    assert st.on_span == (1, 2)
+    assert st.deflection_EI == pytest.approx(P * span**3 / 48, rel=1e-9)
+    assert st.mass_on_span == pytest.approx(2 * Q / 9.80665, rel=1e-12)
