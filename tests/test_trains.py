@@ -109,8 +109,8 @@ def test_train_data_ship_with_the_package():
         assert text.startswith("# ") and "Source:" in text
     pyproject = tomllib.loads((Path(__file__).parents[1] / "pyproject.toml").read_text())
     setup = pyproject["tool"]["setuptools"]
-    assert "calc.trains" in setup["packages"]
-    assert "data/*.csv" in setup["package-data"]["calc.trains"]
+    assert {"calc.trains", "calc.trains.data"} <= set(setup["packages"])
+    assert "*.csv" in setup["package-data"]["calc.trains.data"]
 
 
 def test_masses_use_the_solvers_gravity():
