@@ -362,7 +362,9 @@ def a_max_DER(positions, loads, span: float, m: float, f0: float, zeta: float, s
 
     lambda = v / f0. positions [m]; loads [N]; span L [m]; m mass per length [kg/m]; f0 [Hz];
     zeta [-]; speed v [m/s] (scalar or array). The deflection estimate is a_max / (2 pi f0)^2.
-    Constant 4/(pi m) as in REFERENCES.md (unverified against the standard's text).
+    Constant 4/(pi m) as in REFERENCES.md (unverified against the standard's text); for one
+    undamped force it gives exactly w0^2 x the mode-1 free-vibration amplitude left at midspan
+    (Duhamel's integral, tests/test_signature.py).
     """
     _positive("span", span)
     _positive("m", m)
@@ -428,7 +430,8 @@ def a_max_LIR(positions, loads, span: float, m: float, f0: float, zeta: float, s
 
     lambda = v / f0, K = lambda / (2 L). positions [m]; loads [N]; span L [m]; m [kg/m];
     f0 [Hz]; zeta [-]; speed v [m/s] (scalar or array). Constant 2/(m L) as in REFERENCES.md
-    (unverified against the standard's text).
+    (unverified against the standard's text); for one undamped force it agrees exactly with DER
+    and with Duhamel's integral (tests/test_signature.py).
     """
     _positive("span", span)
     _positive("m", m)
