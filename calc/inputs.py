@@ -1,8 +1,10 @@
 """Reading and validating the YAML input: one clear line for every bad input.
 
-The loader is PyYAML's safe loader with three additions: duplicate keys are rejected (PyYAML keeps
+The loader is PyYAML's safe loader with four additions: duplicate keys are rejected (PyYAML keeps
 the last one silently), anchors and aliases are rejected (no alias bombs; an input file has no use
-for them), and files above ``MAX_INPUT_BYTES`` are refused before parsing.
+for them), files above ``MAX_INPUT_BYTES`` are refused before parsing, and the plain scalars of the
+``report`` title block are kept as their source text (``date: 2024-05-01``, ``revision: 1`` and
+``structure_id: 025`` are text there, not a date, an integer and octal 21).
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from typing import Any
 import yaml
 from pydantic import BaseModel, ValidationError
 
+from calc.messages import shown
 from calc.models import BridgeInput
 
 MAX_INPUT_BYTES = 256 * 1024
@@ -55,10 +58,34 @@ class _StrictLoader(yaml.SafeLoader):
                 ) from None
             if dup:
                 raise yaml.constructor.ConstructorError(
-                    None, None, f"duplicate key '{key}'", key_node.start_mark
+                    None, None, f"duplicate key {shown(key)}", key_node.start_mark
                 )
             seen.add(key)
         return super().construct_mapping(node, deep=deep)
+
+    def construct_document(self, node: Any) -> Any:  # type: ignore[override]
+        _title_block_as_text(node)
+        return super().construct_document(node)
+
+
+_TEXT_SECTIONS = ("report",)
+"""Sections whose values are free text: a plain scalar there keeps its source text."""
+_STR = "tag:yaml.org,2002:str"
+_NULL = "tag:yaml.org,2002:null"
+
+
+def _title_block_as_text(root: Any) -> None:
+    """Re-tag the plain scalars of the title block as strings, keeping their source text."""
+    if not isinstance(root, yaml.MappingNode):
+        return
+    for key, value in root.value:
+        if not (isinstance(key, yaml.ScalarNode) and key.value in _TEXT_SECTIONS):
+            continue
+        if not isinstance(value, yaml.MappingNode):
+            continue
+        for _, item in value.value:
+            if isinstance(item, yaml.ScalarNode) and item.style is None and item.tag != _NULL:
+                item.tag = _STR
 
 
 # Numbers as YAML 1.2 reads them. PyYAML follows YAML 1.1, where `span: 1:30` is the
@@ -115,14 +142,22 @@ def read_input_file(path: str | Path) -> tuple[dict[str, Any], str]:
     """Read an input file; return the parsed mapping and the SHA-256 of its bytes."""
     p = Path(path)
     src = str(path)
-    if not p.exists():
-        raise InputError(f"{src}: no such file")
-    if not p.is_file():
-        raise InputError(f"{src}: not a regular file")
-    size = p.stat().st_size
-    if size > MAX_INPUT_BYTES:
-        raise InputError(f"{src}: file is {size} bytes, larger than the {MAX_INPUT_BYTES} limit")
-    raw = p.read_bytes()
+    try:
+        if not p.exists():
+            raise InputError(f"{src}: no such file")
+        if not p.is_file():
+            raise InputError(f"{src}: not a regular file")
+        size = p.stat().st_size
+        if size > MAX_INPUT_BYTES:
+            raise InputError(
+                f"{src}: file is {size} bytes, larger than the {MAX_INPUT_BYTES} limit"
+            )
+        with p.open("rb") as fh:
+            raw = fh.read(MAX_INPUT_BYTES + 1)
+    except OSError as exc:  # permission denied, I/O error, a name too long, ...
+        raise InputError(f"{src}: cannot read: {exc.strerror or type(exc).__name__}") from None
+    if len(raw) > MAX_INPUT_BYTES:
+        raise InputError(f"{src}: file is larger than the {MAX_INPUT_BYTES} bytes limit")
     if b"\x00" in raw:
         raise InputError(f"{src}: binary file, expected a YAML text file")
     try:
@@ -155,15 +190,16 @@ def format_validation_error(err: ValidationError, source: str) -> str:
     errors.sort(key=lambda x: x.get("type") != "extra_forbidden")
     e = errors[0]
     loc = tuple(e.get("loc", ()))
-    path = ".".join(str(p) for p in loc) or "<root>"
+    path = ".".join(p if isinstance(p, str) and p.isidentifier() else shown(p) for p in loc)
+    path = path or "<root>"
     msg = e.get("msg", "invalid value")
     kind = e.get("type", "")
     if kind == "extra_forbidden":
-        key = str(loc[-1]) if loc else ""
+        key = loc[-1] if loc else ""
         names = _fields_at(loc[:-1])
-        close = difflib.get_close_matches(key, names, n=1, cutoff=0.6)
+        close = difflib.get_close_matches(str(key), names, n=1, cutoff=0.6)
         hint = f"; did you mean '{close[0]}'?" if close else f"; allowed: {', '.join(names)}"
-        msg = f"unknown key '{key}'{hint}"
+        msg = f"unknown key {shown(key)}{hint}"
     elif kind == "missing":
         msg = "required field is missing"
     elif msg.startswith("Value error, "):

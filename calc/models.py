@@ -9,7 +9,9 @@ The section and field names of ``BridgeInput`` are a public contract that other 
 
 from __future__ import annotations
 
+import datetime
 import math
+import numbers
 from typing import Annotated, Any, Literal
 
 from pydantic import (
@@ -24,6 +26,7 @@ from pydantic import (
 )
 
 from calc._version import __version__
+from calc.messages import shown
 from calc.units import DIMENSIONS, to_si
 
 MAX_AXLES = 1000
@@ -34,13 +37,26 @@ F1_RANGE = (0.001, 5000.0)
 
 
 def _quantity(
-    kind: str, *, allow_zero: bool = False, lo: float | None = None, hi: float | None = None
+    kind: str,
+    *,
+    allow_zero: bool = False,
+    lo: float | None = None,
+    hi: float | None = None,
+    slips: tuple[tuple[float, str], ...] = (),
 ) -> Any:
     """An SI float field that also accepts a quantity string of the given kind.
 
     lo, hi: documented plausibility bounds in SI (inclusive); outside them is an input error.
+    slips: likely unit slips (SI value per unit, unit name), e.g. (1e-3, "mm"): when a value is
+    out of bounds but the same number in that unit is inside them, the message asks about it.
     """
     dim, si, example = DIMENSIONS[kind]
+
+    def slip_hint(v: float) -> str:
+        for factor, unit in slips:
+            if (lo is None or v * factor >= lo) and (hi is None or v * factor <= hi):
+                return f"; did you mean {v:g} {unit}?"
+        return ""
 
     def before(v: Any) -> float:
         return to_si(v, kind)
@@ -54,9 +70,13 @@ def _quantity(
         elif v <= 0:
             raise ValueError(f"must be > 0 {si}, got {v:g}")
         if lo is not None and v < lo:
-            raise ValueError(f"{v:g} {si} is below the supported minimum {lo:g} {si}")
+            raise ValueError(
+                f"{v:g} {si} is below the supported minimum {lo:g} {si}{slip_hint(v)}"
+            )
         if hi is not None and v > hi:
-            raise ValueError(f"{v:g} {si} is above the supported maximum {hi:g} {si}")
+            raise ValueError(
+                f"{v:g} {si} is above the supported maximum {hi:g} {si}{slip_hint(v)}"
+            )
         return v
 
     schema = {
@@ -73,9 +93,20 @@ def _quantity(
 MIN_SPAN, MAX_SPAN = 0.5, 1000.0
 """Supported spans [m]: from a culvert to the longest simply supported girders, with margin."""
 
+MIN_SPACING, MAX_SPACING = 0.3, 500.0
+"""Supported train.spacing l_m [m] (plausibility bounds chosen for this tool, not from a
+standard): below the closest wheelsets of any vehicle, above a whole train's length of a
+single-mass case."""
+MIN_AXLE_MASS, MAX_AXLE_MASS = 500.0, 200_000.0
+"""Supported train.axle_mass M [kg] (plausibility bounds chosen for this tool, not from a
+standard): 0.5 t is below an empty light-rail axle, 200 t above a heavy locomotive taken as one
+mass (EN 1991-2 LM71 axles are 250 kN, about 25.5 t)."""
+
 Length = _quantity("length")
-Span = _quantity("length", lo=MIN_SPAN, hi=MAX_SPAN)
+Span = _quantity("length", lo=MIN_SPAN, hi=MAX_SPAN, slips=((1e-3, "mm"),))
+Spacing = _quantity("length", lo=MIN_SPACING, hi=MAX_SPACING, slips=((1e-3, "mm"), (1e-2, "cm")))
 Mass = _quantity("mass")
+AxleMass = _quantity("mass", lo=MIN_AXLE_MASS, hi=MAX_AXLE_MASS, slips=((1e3, "t"),))
 Speed = _quantity("speed")
 FlexuralRigidity = _quantity("flexural_rigidity")
 MassPerLength = _quantity("mass_per_length")
@@ -99,16 +130,33 @@ def _finite(v: float) -> float:
 Ratio = Annotated[float, BeforeValidator(_strict_number), AfterValidator(_finite)]
 
 
+def _plain_int(v: Any) -> Any:
+    """A numpy (or other ``numbers.Integral``) integer as int; anything else unchanged."""
+    if isinstance(v, numbers.Integral) and not isinstance(v, bool) and type(v) is not int:
+        return int(v)
+    return v
+
+
+Count = Annotated[int, BeforeValidator(_plain_int)]
+
+
 def _damping_value(v: Any) -> float | str:
     if v == "en1991-2":
         return v
-    if isinstance(v, bool) or not isinstance(v, (int, float, str)):
+    if type(v).__module__.split(".")[0] == "pint" and hasattr(v, "dimensionless"):
+        if not v.dimensionless:
+            raise ValueError(f"damping ratio {shown(str(v))} must be dimensionless")
+        v = float(v.to("").magnitude)
+    if isinstance(v, bool) or not isinstance(v, (numbers.Real, str)):
         raise ValueError("expected a damping ratio such as 0.01, or 'en1991-2'")
+    per, text = 1.0, v
+    if isinstance(v, str) and v.strip().endswith("%"):
+        text, per = v.strip()[:-1], 100.0  # '1.35 %' = 0.0135
     try:
-        x = float(v)
+        x = float(text) / per
     except ValueError:
         raise ValueError(
-            f"'{v}' is not a damping ratio (a number such as 0.01) or 'en1991-2'"
+            f"{shown(v)} is not a damping ratio (a number such as 0.01 or '1.5 %') or 'en1991-2'"
         ) from None
     if not (math.isfinite(x) and 0.0 <= x < 1.0):
         raise ValueError(f"damping ratio must be in [0, 1), got {x:g}")
@@ -162,7 +210,7 @@ class Bridge(_Section):
     @classmethod
     def _support(cls, v: str) -> str:
         if v != "simply_supported":
-            raise ValueError(f"support '{v}' is not supported; only 'simply_supported' is")
+            raise ValueError(f"support {shown(v)} is not supported; only 'simply_supported' is")
         return v
 
     @model_validator(mode="after")
@@ -192,9 +240,15 @@ class Bridge(_Section):
 class Train(_Section):
     """A train of N identical masses at equal spacing, at constant speed."""
 
-    n_axles: int = Field(ge=1, le=MAX_AXLES, strict=True, description="Number of masses N [-].")
-    spacing: Length = Field(description="Spacing l_m between consecutive masses [m].")
-    axle_mass: Mass = Field(description="Mass M of each moving mass (one axle) [kg].")
+    n_axles: Count = Field(
+        ge=1, le=MAX_AXLES, strict=True, description="Number of masses N [-]."
+    )
+    spacing: Spacing = Field(
+        description="Spacing l_m between consecutive masses [m], 0.3 to 500."
+    )
+    axle_mass: AxleMass = Field(
+        description="Mass M of each moving mass (one axle) [kg], 500 to 200 000."
+    )
     name: str | None = Field(default=None, max_length=200, description="Train name (free text).")
     suspension_stiffness: Stiffness | None = Field(
         default=None,
@@ -242,10 +296,10 @@ class Line(_Section):
 class Analysis(_Section):
     """Settings of the calculation."""
 
-    n_modes: int = Field(
+    n_modes: Count = Field(
         default=3, ge=1, le=50, strict=True, description="Number of modes in the coupled ODE."
     )
-    harmonics: list[Annotated[int, Field(ge=1, le=MAX_HARMONIC, strict=True)]] = Field(
+    harmonics: list[Annotated[Count, Field(ge=1, le=MAX_HARMONIC, strict=True)]] = Field(
         default_factory=lambda: [1, 2, 3],
         min_length=1,
         max_length=MAX_HARMONIC,
@@ -263,11 +317,24 @@ class Analysis(_Section):
         return sorted(v)
 
 
-_Text = Annotated[str, Field(max_length=200)]
+def _as_text(v: Any) -> Any:
+    """Title-block values as text: ``revision: 1`` -> "1", ``date: 2024-05-01`` -> "2024-05-01".
+
+    (From a YAML file the loader already keeps the source text, so ``structure_id: 025`` stays
+    "025"; this covers mappings built in Python.)
+    """
+    if isinstance(v, (datetime.date, datetime.time)):
+        return v.isoformat()
+    if isinstance(v, numbers.Real) and not isinstance(v, bool):
+        return str(v)
+    return v
+
+
+_Text = Annotated[str, BeforeValidator(_as_text), Field(max_length=200)]
 
 
 class Report(_Section):
-    """Title block of the engineering note (free text, never markup)."""
+    """Title block of the engineering note (free text, never markup; numbers and dates as text)."""
 
     title: _Text | None = None
     project: _Text | None = None

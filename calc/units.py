@@ -3,14 +3,21 @@
 ``"25 m"``, ``"17 t"``, ``"350 km/h"``, ``"2.4e7 kN*m^2"`` and ``"15 t/m"`` are converted to SI
 with pint; a string of the wrong dimension is an error naming the expected one. pint is imported
 only when a string with a unit is met, so ``import calc`` stays light.
+
+Also accepted: the spellings engineers write, ``kNm^2`` (kN*m^2), ``kN·m²``, ``MNm²``; any real
+number type (numpy scalars); a pint ``Quantity`` object from any registry. Refused: ``ton`` and
+``tons``, which pint reads as the US short ton (907.18474 kg): the metric tonne is ``t``.
 """
 
 from __future__ import annotations
 
 import math
+import numbers
 import re
 from functools import lru_cache
 from typing import Any
+
+from calc.messages import shown
 
 # A quantity string is a number followed by a unit expression: unit names joined by spaces, '*'
 # or '/', each with an optional power ('^2', '**-1'), one level of parentheses allowed. pint on
@@ -24,6 +31,24 @@ _FACTOR = (
     rf"(?:{_ATOM}{_POW}|\(\s*{_ATOM}{_POW}(?:\s*[*/]\s*{_ATOM}{_POW}|\s+{_ATOM}{_POW})*\s*\){_POW})"
 )
 _QUANTITY = re.compile(rf"\s*{_NUM}\s*{_FACTOR}(?:\s*[*/]\s*{_FACTOR}|\s+{_FACTOR})*\s*")
+
+
+# Engineers' spellings rewritten to pint's before the checks: a middle dot for a product, the
+# superscripts 2 and 3, and a moment unit written as one word (kNm = kN*m; nm stays nanometre).
+_SPELLINGS = (("\u00b7", "*"), ("\u22c5", "*"), ("\u00b2", "^2"), ("\u00b3", "^3"))
+_NEWTON_METRE = re.compile(r"(?<![A-Za-z])([kMG]?N)m(?![A-Za-z])")
+_SHORT_TON = re.compile(r"(?<![A-Za-z])tons?(?![A-Za-z])")
+
+
+def normalise_unit_text(text: str) -> str:
+    """A quantity string with engineers' spellings rewritten for pint (``kN·m²`` -> ``kN*m^2``)."""
+    for old, new in _SPELLINGS:
+        text = text.replace(old, new)
+    return _NEWTON_METRE.sub(r"\1*m", text)
+
+
+def _is_pint_quantity(value: Any) -> bool:
+    return type(value).__module__.split(".")[0] == "pint" and hasattr(value, "dimensionality")
 
 
 @lru_cache(maxsize=1)
@@ -46,49 +71,69 @@ DIMENSIONS: dict[str, tuple[str, str, str]] = {
 }
 
 
+def _from_quantity(q: Any, value: Any, kind: str) -> float:
+    """SI float of a pint Quantity (of any registry), checked against the dimension of kind."""
+    dim, si, example = DIMENSIONS[kind]
+    try:
+        want = q._REGISTRY.get_dimensionality(dim)
+    except Exception:  # pragma: no cover - a registry without the base dimensions
+        want = _registry().get_dimensionality(dim)
+    if q.dimensionless:
+        raise ValueError(f"{shown(value)} has no unit; give {si} or a unit such as '{example}'")
+    if q.dimensionality != want:
+        raise ValueError(
+            f"{shown(value)} is a {q.dimensionality} quantity, expected a"
+            f" {kind.replace('_', ' ')} {want} (e.g. '{example}')"
+        )
+    try:
+        mag = float(q.to(si).magnitude)
+    except (TypeError, ValueError):
+        raise ValueError(f"{shown(value)} is not a single number with a unit") from None
+    if not math.isfinite(mag):
+        raise ValueError(f"{shown(value)} is not a finite number")
+    return mag
+
+
 def to_si(value: Any, kind: str) -> float:
     """Convert a number (already SI) or a quantity string to a float in the SI unit of ``kind``.
 
-    Raises ValueError with a message suitable for the one-line input error.
+    value: int, float, any ``numbers.Real`` (numpy scalars), a string such as ``"25 m"`` or a
+    pint Quantity. Raises ValueError with a message suitable for the one-line input error.
     """
     dim, si, example = DIMENSIONS[kind]
-    if isinstance(value, bool):
-        raise ValueError(f"expected a number or a {kind.replace('_', ' ')} such as '{example}'")
-    if isinstance(value, (int, float)):
+    what = kind.replace("_", " ")
+    if isinstance(value, bool) or type(value).__name__ == "bool_":
+        raise ValueError(f"expected a number or a {what} such as '{example}'")
+    if _is_pint_quantity(value):
+        return _from_quantity(value, value, kind)
+    if isinstance(value, numbers.Real):
         try:
             return float(value)
         except OverflowError:  # an integer literal beyond the float range
             raise ValueError("the integer is beyond the range of a float (about 1.8e308)") from None
     if not isinstance(value, str):
         raise ValueError(
-            f"expected a number or a {kind.replace('_', ' ')} such as '{example}',"
-            f" got {type(value).__name__}"
+            f"expected a number or a {what} such as '{example}', got {type(value).__name__}"
         )
     text = value.strip()
     try:
         return float(text)
     except ValueError:
         pass
+    text = normalise_unit_text(text)
+    bad = f"{shown(value)} is not a number or a quantity with a unit (e.g. '{example}')"
     if not _QUANTITY.fullmatch(text):
-        raise ValueError(f"'{value}' is not a number or a quantity with a unit (e.g. '{example}')")
+        raise ValueError(bad)
+    if _SHORT_TON.search(text):
+        raise ValueError(
+            f"{shown(value)}: 'ton' is ambiguous (pint reads the US short ton, 907.2 kg);"
+            " write 't' for the metric tonne (1000 kg)"
+        )
     ureg = _registry()
     try:
         q = ureg.Quantity(text)
     except Exception:
-        raise ValueError(
-            f"'{value}' is not a number or a quantity with a unit (e.g. '{example}')"
-        ) from None
+        raise ValueError(bad) from None
     if not hasattr(q, "to") or isinstance(q.magnitude, complex):
-        raise ValueError(f"'{value}' is not a number or a quantity with a unit (e.g. '{example}')")
-    if q.dimensionless:
-        raise ValueError(f"'{value}' has no unit; give {si} or a unit such as '{example}'")
-    want = ureg.get_dimensionality(dim)
-    if q.dimensionality != want:
-        raise ValueError(
-            f"'{value}' is a {q.dimensionality} quantity, expected a {kind.replace('_', ' ')}"
-            f" {want} (e.g. '{example}')"
-        )
-    mag = float(q.to(si).magnitude)
-    if not math.isfinite(mag):
-        raise ValueError(f"'{value}' is not a finite number")
-    return mag
+        raise ValueError(bad)
+    return _from_quantity(q, value, kind)

@@ -13,9 +13,7 @@ import base64
 import binascii
 import functools
 import os
-import tempfile
 import urllib.parse
-from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
@@ -36,13 +34,12 @@ NOTE_TEMPLATE = "note.html.j2"
 
 def templates_dir() -> Path:
     """The templates directory: ``calc/templates`` (wheel install) or ``<repo>/templates``."""
-    import calc
+    from calc.resources import resource_file
 
-    here = Path(calc.__file__).resolve().parent
-    for cand in (here / "templates", here.parent / "templates"):
-        if (cand / NOTE_TEMPLATE).is_file():
-            return cand
-    raise NoteError(f"templates not found next to {here} (looked for {NOTE_TEMPLATE})")
+    try:
+        return resource_file("templates", NOTE_TEMPLATE).parent
+    except FileNotFoundError as exc:
+        raise NoteError(str(exc)) from None
 
 
 def _environment():
@@ -152,24 +149,10 @@ def render_pdf(html: str) -> bytes:
 
 
 def atomic_write(path: str | os.PathLike[str], data: bytes) -> None:
-    """Write ``data`` to ``path`` atomically: a temporary file in the same directory, then
-    ``os.replace``. On any failure the temporary file is removed and ``path`` is untouched."""
-    target = Path(path)
-    directory = target.parent if str(target.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, target)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
+    """Write ``data`` to ``path`` atomically (see :mod:`calc.fileio`, the one writer)."""
+    from calc.fileio import atomic_write as _write
+
+    _write(path, data)
 
 
 def write_note(
@@ -180,19 +163,23 @@ def write_note(
 ) -> None:
     """Render the note of ``result`` and write it as PDF and/or standalone HTML.
 
-    Everything is rendered in memory first; only then are the files written, each atomically.
-    A failed rendering leaves any previous note in place and no temporary file behind.
+    Everything is rendered in memory first; only then are the files written, all or nothing
+    (:func:`calc.fileio.write_files`). A failed rendering or a bad path leaves any previous
+    note in place and no temporary file behind.
     """
+    from calc.fileio import check_output_path, write_files
+
     if pdf_path is None and html_path is None:
         raise ValueError("write_note needs pdf_path and/or html_path")
-    targets: Iterable[Path] = [Path(p) for p in (pdf_path, html_path) if p is not None]
-    for p in targets:
-        if not p.parent.is_dir() and str(p.parent) not in ("", "."):
-            raise NoteError(f"{p}: directory {p.parent} does not exist")
+    for p in (pdf_path, html_path):
+        if p is not None:
+            check_output_path(p)
     html = render_html(result)
     pdf = render_pdf(html) if pdf_path is not None else None
+    items: list[tuple[str | os.PathLike[str], bytes]] = []
     if html_path is not None:
-        atomic_write(html_path, html.encode("utf-8"))
+        items.append((html_path, html.encode("utf-8")))
     if pdf_path is not None:
         assert pdf is not None
-        atomic_write(pdf_path, pdf)
+        items.append((pdf_path, pdf))
+    write_files(items)
