@@ -1,7 +1,8 @@
-"""Command line: ``bridge-check [INPUT.yaml] [--json] [-o note.pdf] [--html note.html]``.
+"""Command line: ``bridge-check [INPUT.yaml] [--json] [-o note.pdf|note.html] [--html note.html]``.
 
-Exit status: 0 success, 1 a design check failed (only with --fail-on-check), 2 invalid input or
-usage, 3 the note could not be written. Errors are one line on stderr, never a traceback.
+Subcommands: ``schema``, ``init [PATH]``, ``trains``, ``batch ARGS...`` (see ``--help``).
+Exit status: see ``EXIT_CODES``. Every message is one line on stderr (values escaped and capped by
+calc.messages); a traceback is shown only with ``--debug``.
 """
 
 from __future__ import annotations
@@ -10,21 +11,81 @@ import argparse
 import json
 import os
 import sys
-import tempfile
+import traceback
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 from calc._version import __version__
+from calc.fileio import (
+    OutputPathError,
+    Terminated,
+    atomic_write,
+    check_output_path,
+    same_file,
+    sigterm_raises,
+)
 from calc.inputs import InputError
+from calc.messages import one_line, shown
 from calc.resources import default_example, template_input
 
 EXIT_OK, EXIT_CHECK_FAILED, EXIT_INPUT, EXIT_NOTE_FAILED = 0, 1, 2, 3
+EXIT_INTERNAL = 4
+"""An unexpected internal error (a bug, or a broken installation): not a failed check."""
+EXIT_INTERRUPTED = 130
+"""Ctrl-C (128 + SIGINT), as shells report it."""
+EXIT_TERMINATED = 143
+"""SIGTERM (128 + SIGTERM): stopped, temporary files removed."""
+EXIT_CODES = {
+    EXIT_OK: "success",
+    EXIT_CHECK_FAILED: "a design check failed (only with --fail-on-check)",
+    EXIT_INPUT: "invalid input or usage (nothing written)",
+    EXIT_NOTE_FAILED: "the note or the output could not be written",
+    EXIT_INTERNAL: "unexpected internal error (--debug shows the traceback)",
+    EXIT_INTERRUPTED: "interrupted (Ctrl-C)",
+    EXIT_TERMINATED: "terminated (SIGTERM)",
+}
 DEFAULT_NOTE = "bridge-check-note.pdf"
+COMMANDS = {
+    "schema": "print the JSON Schema of the input",
+    "init": "write a commented template input (to PATH, or stdout)",
+    "trains": "list the train library (name, axles, length, total load)",
+    "batch": "check many bridges and trains (bridge-check batch --help)",
+}
+NOTE_FORMATS = {".pdf": "pdf", ".html": "html", ".htm": "html"}
+
+
+def _exit_help() -> str:
+    return "exit status:\n" + "\n".join(f"  {k:<3} {v}" for k, v in EXIT_CODES.items())
+
+
+def _emit(stream: Any, text: str) -> None:
+    """Write text to a stream whose encoding may not cover it (escapes instead of crashing)."""
+    enc = getattr(stream, "encoding", None) or "utf-8"
+    try:
+        text.encode(enc)
+    except (UnicodeEncodeError, LookupError):
+        text = text.encode(enc, errors="backslashreplace").decode(enc, errors="replace")
+    stream.write(text)
+    stream.flush()
+
+
+def _say(msg: str) -> None:
+    """One line on stderr; a closed or broken stderr is ignored (there is nobody to tell)."""
+    try:
+        _emit(sys.stderr, f"bridge-check: {one_line(msg)}\n")
+    except (OSError, ValueError):
+        pass
+
+
+def _fail(msg: str, code: int = EXIT_INPUT) -> int:
+    _say(msg)
+    return code
 
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:  # type: ignore[override]
-        self.exit(EXIT_INPUT, f"{self.prog}: error: {message}\n")
+        self.exit(EXIT_INPUT, f"{self.prog}: error: {one_line(message)}\n")
 
 
 def _main_parser() -> argparse.ArgumentParser:
@@ -37,16 +98,21 @@ def _main_parser() -> argparse.ArgumentParser:
             " default example is checked and its note written to " + DEFAULT_NOTE + "."
         ),
         epilog=(
-            "other commands:  bridge-check schema   print the JSON Schema of the input\n"
-            "                 bridge-check init [PATH]   write a commented template input\n"
-            "exit status: 0 ok, 1 a check failed (--fail-on-check), 2 invalid input,"
-            " 3 note not written"
+            "commands (bridge-check COMMAND --help):\n"
+            + "\n".join(f"  {k:<8} {v}" for k, v in COMMANDS.items())
+            + "\n\n"
+            + _exit_help()
         ),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("input", nargs="?", help="YAML input file (default: the embedded example)")
     p.add_argument("--json", action="store_true", help="print the CheckResult as JSON to stdout")
-    p.add_argument("-o", "--output", metavar="PDF", help="write the engineering note (PDF)")
+    p.add_argument(
+        "-o",
+        "--output",
+        metavar="NOTE",
+        help="write the engineering note; the format follows the extension (.pdf, .html)",
+    )
     p.add_argument("--html", metavar="HTML", help="also write the note as standalone HTML")
     p.add_argument(
         "--no-confirm", action="store_true", help="skip the numerical sweep (closed form only)"
@@ -54,36 +120,97 @@ def _main_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--fail-on-check", action="store_true", help="exit 1 when any design check fails"
     )
+    shown_progress = p.add_mutually_exclusive_group()
+    shown_progress.add_argument(
+        "--progress",
+        action="store_true",
+        help="show the sweep's progress on stderr even when it is not a terminal",
+    )
+    shown_progress.add_argument(
+        "-q", "--quiet", action="store_true", help="no progress and no 'wrote' lines on stderr"
+    )
+    _add_debug(p)
     p.add_argument("--version", action="version", version=f"bridge-check {__version__}")
     return p
 
 
-def _fail(msg: str, code: int = EXIT_INPUT) -> int:
-    print(f"bridge-check: {msg}", file=sys.stderr)
-    return code
+def _add_debug(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--debug", action="store_true", help="show the traceback of an unexpected internal error"
+    )
 
 
-def _progress_printer():  # type: ignore[no-untyped-def]
-    if not sys.stderr.isatty():
+def _command_parser() -> argparse.ArgumentParser:
+    """The subcommands as argparse subparsers (the plain check is the main parser)."""
+    top = _Parser(prog="bridge-check", epilog=_exit_help())
+    subs = top.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sp = subs.add_parser(
+        "schema", help=COMMANDS["schema"], description="Print the JSON Schema of the input file."
+    )
+    _add_debug(sp)
+    ip = subs.add_parser(
+        "init",
+        help=COMMANDS["init"],
+        description=(
+            "Write a commented template input file. An existing file is never overwritten;"
+            " without PATH (or with '-') the template goes to stdout."
+        ),
+    )
+    ip.add_argument("path", nargs="?", metavar="PATH", help="file to create (default: stdout)")
+    _add_debug(ip)
+    tp = subs.add_parser(
+        "trains", help=COMMANDS["trains"], description="List the trains of calc.trains."
+    )
+    _add_debug(tp)
+    subs.add_parser(
+        "batch", help=COMMANDS["batch"], add_help=False
+    )  # dispatched before parsing: all its arguments go to calc.batch.main
+    return top
+
+
+def _progress_printer(mode: str):  # type: ignore[no-untyped-def]
+    """A progress callback for stderr: a bar on a terminal, a line per 10 % elsewhere.
+
+    mode: 'auto' (bar on a terminal, nothing otherwise), 'on' or 'off'.
+    """
+    try:
+        tty = sys.stderr.isatty()
+    except (AttributeError, ValueError):
+        tty = False
+    if mode == "off" or (mode == "auto" and not tty):
         return None
+    if tty:
 
-    def show(frac: float, what: str) -> None:
-        n = int(30 * frac)
-        sys.stderr.write(f"\r[{'#' * n}{'.' * (30 - n)}] {100 * frac:5.1f} %  {what:<32}")
-        if frac >= 1.0:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
+        def bar(frac: float, what: str) -> None:
+            n = int(30 * frac)
+            sys.stderr.write(f"\r[{'#' * n}{'.' * (30 - n)}] {100 * frac:5.1f} %  {what:<32}")
+            if frac >= 1.0:
+                sys.stderr.write("\n")
+            sys.stderr.flush()
 
-    return show
+        return bar
+    last = [-1]
+
+    def lines(frac: float, what: str) -> None:
+        tenth = int(10 * min(max(frac, 0.0), 1.0))
+        if tenth > last[0]:
+            last[0] = tenth
+            _say(f"progress {100 * frac:5.1f} % {what}")
+
+    return lines
 
 
 def summary(res) -> str:  # type: ignore[no-untyped-def]
     """A readable plain-text summary of a CheckResult."""
     b, tr = res.input.bridge, res.input.train
+    zeta = f"{res.damping.zeta_mass:g}"
+    if isinstance(b.damping_ratio, str):  # 'en1991-2': the value comes from the deck type
+        zeta += f" ({b.damping_ratio}, {b.deck_type})"
+    title = one_line(res.input.report.title or "resonance check")
     lines = [
-        f"bridge-check {res.version} - {res.input.report.title or 'resonance check'}",
+        f"bridge-check {res.version} - {title}",
         f"  span l = {b.span:g} m, EI = {b.EI:.4g} N m^2, rhoA = {b.mass_per_length:.4g} kg/m,"
-        f" zeta = {b.damping_ratio:g}",
+        f" zeta = {zeta}",
         f"  train: N = {tr.n_axles} masses of M = {tr.axle_mass:.4g} kg at l_m = {tr.spacing:g} m",
         f"  f_1 = {res.f_1:.4f} Hz (omega_1 = {res.omega_1:.4f} rad/s)",
         f"  beta = {res.beta:.4f}, k = {res.k}, alpha (Eq. 25) = {res.alpha:.4f},"
@@ -127,93 +254,220 @@ def summary(res) -> str:  # type: ignore[no-untyped-def]
     return "\n".join(lines)
 
 
-def _cmd_schema(argv: Sequence[str]) -> int:
+def _cmd_schema() -> int:
     from calc.models import BridgeInput
 
-    if argv:
-        return _fail("schema takes no arguments")
     schema = BridgeInput.model_json_schema(mode="validation")
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["title"] = "bridge-check input"
-    print(json.dumps(schema, indent=2))
+    _emit(sys.stdout, json.dumps(schema, indent=2) + "\n")
     return EXIT_OK
 
 
-def _write_atomic(path: Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent or Path("."), prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
-def _cmd_init(argv: Sequence[str]) -> int:
-    if len(argv) > 1:
-        return _fail("init takes at most one PATH")
-    if not argv or argv[0] == "-":
-        sys.stdout.write(template_input())
+def _cmd_init(path: str | None) -> int:
+    if path is None or path == "-":
+        _emit(sys.stdout, template_input())
         return EXIT_OK
-    path = Path(argv[0])
-    if path.exists():
-        return _fail(f"{path}: exists already; not overwritten")
-    if not path.parent.exists():
-        return _fail(f"{path}: directory {path.parent} does not exist")
-    _write_atomic(path, template_input())
-    print(f"wrote {path}", file=sys.stderr)
+    shown_path = one_line(path) if path else "''"
+    try:
+        if os.path.lexists(path):
+            return _fail(f"{shown_path}: exists already; not overwritten")
+        atomic_write(path, template_input(), overwrite=False)
+    except FileExistsError:
+        return _fail(f"{shown_path}: exists already; not overwritten")
+    except OutputPathError as exc:
+        return _fail(str(exc))
+    except OSError as exc:
+        return _fail(f"{shown_path}: cannot write: {exc.strerror or exc}", EXIT_NOTE_FAILED)
+    _say(f"wrote {shown_path}")
     return EXIT_OK
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    argv = list(sys.argv[1:] if argv is None else argv)
-    if argv and argv[0] == "schema":
-        return _cmd_schema(argv[1:])
-    if argv and argv[0] == "init":
-        return _cmd_init(argv[1:])
-    args = _main_parser().parse_args(argv)
+def _cmd_trains() -> int:
+    try:
+        from calc.trains import get, names
+    except ImportError as exc:
+        return _missing("trains", "calc.trains", exc)
+    rows = [("name", "axles", "length [m]", "total load [kN]")]
+    for name in names():
+        t = get(name)
+        positions = list(t.positions)
+        n = getattr(t, "n_axles", len(positions))
+        length = getattr(t, "length", (positions[-1] - positions[0]) if positions else 0.0)
+        total = getattr(t, "total_load", None)
+        total = float(sum(t.loads)) if total is None else float(total)
+        rows.append((one_line(str(name)), str(n), f"{float(length):.2f}", f"{total / 1e3:.0f}"))
+    w = [max(len(r[i]) for r in rows) for i in range(4)]
+    text = "\n".join(
+        f"{r[0]:<{w[0]}}  {r[1]:>{w[1]}}  {r[2]:>{w[2]}}  {r[3]:>{w[3]}}" for r in rows
+    )
+    _emit(sys.stdout, text + "\n")
+    return EXIT_OK
 
+
+def _missing(command: str, module: str, exc: ImportError) -> int:
+    name = getattr(exc, "name", None)
+    if name == module or (name and module.startswith(name + ".")):
+        return _fail(
+            f"{command}: not available in this installation ({module} is missing)", EXIT_INTERNAL
+        )
+    return _fail(f"{command}: cannot start: {exc}", EXIT_INTERNAL)
+
+
+def _cmd_batch(argv: list[str]) -> int:
+    try:
+        from calc.batch import main as batch_main
+    except ImportError as exc:
+        return _missing("batch", "calc.batch", exc)
+    code = batch_main(argv)
+    return int(code) if code is not None else EXIT_OK
+
+
+def _note_targets(args: argparse.Namespace, src: Path | None) -> list[tuple[str, str]]:
+    """(path, format) of every note to write, checked before anything is computed.
+
+    Raises OutputPathError with a one-line message.
+    """
+    targets: list[tuple[str, str]] = []
+    for flag, path in (("-o", args.output), ("--html", args.html)):
+        if path is None:
+            continue
+        if not path.strip():
+            raise OutputPathError(f"{flag}: empty path")
+        real = check_output_path(path)
+        if src is not None and same_file(path, src):
+            raise OutputPathError(f"{flag} {shown(path)}: is the input file; not overwritten")
+        ext = os.path.splitext(path)[1].lower()
+        fmt = NOTE_FORMATS.get(ext)
+        if fmt is None and not ext and real.exists() and not real.is_file():
+            fmt = "pdf"  # a device or FIFO (e.g. /dev/null): no extension to go by
+        if fmt is None:
+            raise OutputPathError(
+                f"{flag} {shown(path)}: unknown note format {shown(ext or '(no extension)')};"
+                " use .pdf or .html"
+            )
+        if flag == "--html" and fmt != "html":
+            raise OutputPathError(f"--html {shown(path)}: the HTML note needs .html or .htm")
+        for other, _ in targets:
+            if same_file(path, other):
+                raise OutputPathError(f"-o and --html both name {shown(path)}")
+        targets.append((path, fmt))
+    if [f for _, f in targets].count("html") > 1:
+        raise OutputPathError("-o names an HTML note and --html another one: give one of them")
+    return targets
+
+
+def _print_result(res: Any, as_json: bool) -> bool:
+    """Print the result; False when the reader went away (broken pipe)."""
+    if as_json:
+        text = res.model_dump_json(indent=2)
+        try:
+            text.encode(getattr(sys.stdout, "encoding", None) or "utf-8")
+        except (UnicodeEncodeError, LookupError):  # valid JSON in any encoding
+            text = json.dumps(json.loads(text), indent=2, ensure_ascii=True)
+    else:
+        text = summary(res)
+    try:
+        _emit(sys.stdout, text + "\n")
+    except BrokenPipeError:
+        _silence_stdout()
+        return False
+    return True
+
+
+def _silence_stdout() -> None:
+    """After a broken pipe: point stdout at /dev/null so the exit-time flush cannot fail."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError, AttributeError):
+        pass
+
+
+def _run_check(argv: list[str]) -> int:
+    args = _main_parser().parse_args(argv)
     from calc.api import check_bridge
 
     src = Path(args.input) if args.input else default_example()
-    out = args.output
-    if args.input is None and out is None and not args.json:
-        out = DEFAULT_NOTE
-    for target in (out, args.html):
-        if target is not None and not Path(target).parent.exists():
-            return _fail(f"{target}: directory {Path(target).parent} does not exist")
+    if args.input is not None and not args.input.strip():
+        return _fail("INPUT: empty path")
+    if args.input is None and args.output is None and args.html is None and not args.json:
+        args.output = DEFAULT_NOTE
+    try:
+        targets = _note_targets(args, src if args.input else None)
+    except OutputPathError as exc:
+        return _fail(str(exc))
+    mode = "off" if args.quiet else "on" if args.progress else "off" if args.json else "auto"
     try:
         res = check_bridge(
-            src,
-            confirm=False if args.no_confirm else None,
-            progress=None if args.json else _progress_printer(),
+            src, confirm=False if args.no_confirm else None, progress=_progress_printer(mode)
         )
     except InputError as exc:
         return _fail(str(exc))
-    if args.json:
-        print(res.model_dump_json(indent=2))
-    else:
-        print(summary(res))
-    if out is not None or args.html is not None:
+    try:
+        _print_result(res, args.json)
+    except OSError as exc:  # e.g. a full disk behind a redirected stdout
+        return _fail(f"cannot write to stdout: {exc.strerror or exc}", EXIT_NOTE_FAILED)
+    if targets:
         try:
             from calc.report import NoteError, write_note
         except ImportError as exc:  # the report dependencies are not importable
             return _fail(f"cannot write the note: {exc}", EXIT_NOTE_FAILED)
+        paths = {fmt: path for path, fmt in targets}
         try:
-            write_note(
-                res,
-                pdf_path=Path(out) if out else None,
-                html_path=Path(args.html) if args.html else None,
-            )
-        except (NoteError, OSError) as exc:
+            write_note(res, pdf_path=paths.get("pdf"), html_path=paths.get("html"))
+        except NoteError as exc:
             return _fail(f"cannot write the note: {exc}", EXIT_NOTE_FAILED)
-        for target in (out, args.html):
-            if target:
-                print(f"wrote {target}", file=sys.stderr)
+        except OSError as exc:
+            where = f"{exc.filename}: " if getattr(exc, "filename", None) else ""
+            return _fail(f"cannot write the note: {where}{exc.strerror or exc}", EXIT_NOTE_FAILED)
+        if not args.quiet:
+            for path, _ in targets:
+                _say(f"wrote {path}")
     if args.fail_on_check and res.passed is False:
         return EXIT_CHECK_FAILED
     return EXIT_OK
+
+
+def _dispatch(argv: list[str]) -> int:
+    if argv and argv[0] == "batch":
+        return _cmd_batch(argv[1:])
+    if argv and argv[0] in COMMANDS:
+        args = _command_parser().parse_args(argv)
+        if args.command == "schema":
+            return _cmd_schema()
+        if args.command == "init":
+            return _cmd_init(args.path)
+        if args.command == "trains":
+            return _cmd_trains()
+    return _run_check(argv)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; return the exit status (see EXIT_CODES). Never raises."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    debug = "--debug" in (argv[:1] if argv[:1] == ["batch"] else argv)
+    try:
+        with sigterm_raises():
+            return _dispatch(argv)
+    except SystemExit as exc:  # argparse: --help, --version, usage errors
+        code = exc.code
+        return code if isinstance(code, int) else (EXIT_OK if code is None else EXIT_INPUT)
+    except KeyboardInterrupt:
+        return _fail("interrupted", EXIT_INTERRUPTED)
+    except Terminated:
+        return _fail("terminated", EXIT_TERMINATED)
+    except BrokenPipeError:
+        _silence_stdout()
+        return EXIT_OK
+    except Exception as exc:
+        if debug:
+            traceback.print_exc()
+        hint = "" if debug else " (run with --debug for the traceback)"
+        return _fail(
+            f"internal error: {type(exc).__name__}: {shown(str(exc), 200)}{hint}", EXIT_INTERNAL
+        )
 
 
 if __name__ == "__main__":

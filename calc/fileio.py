@@ -95,9 +95,7 @@ def check_output_path(path: str | os.PathLike[str]) -> Path:
     if st is not None:
         if stat.S_ISDIR(st.st_mode):
             raise OutputPathError(f"{shown}: is a directory")
-        if not (
-            stat.S_ISREG(st.st_mode) or stat.S_ISCHR(st.st_mode) or stat.S_ISFIFO(st.st_mode)
-        ):
+        if not (stat.S_ISREG(st.st_mode) or stat.S_ISCHR(st.st_mode) or stat.S_ISFIFO(st.st_mode)):
             raise OutputPathError(f"{shown}: exists and is not a regular file")
     parent = real.parent
     if not parent.is_dir():
