@@ -73,6 +73,13 @@ DIMENSIONS: dict[str, tuple[str, str, str]] = {
 
 def _from_quantity(q: Any, value: Any, kind: str) -> float:
     """SI float of a pint Quantity (of any registry), checked against the dimension of kind."""
+    try:
+        return _quantity_si(q, value, kind)
+    except OverflowError:  # pint multiplies an integer magnitude beyond the float range
+        raise ValueError(f"{shown(value)} is not a finite number") from None
+
+
+def _quantity_si(q: Any, value: Any, kind: str) -> float:
     dim, si, example = DIMENSIONS[kind]
     try:
         want = q._REGISTRY.get_dimensionality(dim)

@@ -315,3 +315,150 @@ def test_yaml_1_1_numbers_rejected_in_fields(tmp_path, field, text):
     )
     with pytest.raises(InputError, match=rf"bridge\.{field}: .*not a number"):
         load_input(p)
+
+
+# ------------------------------------------------------------------------------------------
+# Issue 9, defects 7-9: natural values in the title block, plausibility of spacing and axle
+# mass, engineers' unit spellings, numpy scalars and pint Quantity objects.
+
+_TRAIN = "train: {n_axles: 15, spacing: 6, axle_mass: 20000}\n"
+_BRIDGE = "bridge: {span: 20, EI: 1.0e+10, mass_per_length: 10000}\n"
+
+
+def test_title_block_keeps_source_text(tmp_path):
+    p = tmp_path / "r.yaml"
+    p.write_text(
+        _BRIDGE + _TRAIN + "report:\n  date: 2024-05-01\n  revision: 1\n  structure_id: 025\n"
+        "  project: 1.50\n  checked_by: yes\n  title: ~\n"
+    )
+    r = load_input(p).report
+    # YAML 1.1 would give a date, an int, octal 21, 1.5 and True
+    assert (r.date, r.revision, r.structure_id, r.project, r.checked_by, r.title) == (
+        "2024-05-01", "1", "025", "1.50", "yes", None
+    )
+
+
+def test_title_block_from_python_values(valid_input):
+    import datetime
+
+    valid_input["report"] = {"date": datetime.date(2024, 5, 1), "revision": 2}
+    r = validate_input(valid_input).report
+    assert (r.date, r.revision) == ("2024-05-01", "2")
+
+
+def test_numbers_outside_report_unchanged():
+    d = parse_yaml(_BRIDGE + _TRAIN + "report: {title: x}\n")
+    assert d["bridge"]["span"] == 20 and d["train"]["n_axles"] == 15
+
+
+@pytest.mark.parametrize(
+    ("train", "path", "words"),
+    [
+        ("spacing: 13140", "train.spacing", ["above the supported maximum", "did you mean 13140 mm?"]),
+        ("spacing: 0.01", "train.spacing", ["below the supported minimum"]),
+        ("axle_mass: 17", "train.axle_mass", ["below the supported minimum", "did you mean 17 t?"]),
+        ("axle_mass: 3.0e+6", "train.axle_mass", ["above the supported maximum"]),
+        ("axle_mass: 17 ton", "train.axle_mass", ["ambiguous", "'t'"]),
+        ("axle_mass: 17 tons", "train.axle_mass", ["ambiguous", "'t'"]),
+    ],
+)
+def test_train_plausibility(tmp_path, train, path, words):
+    key = train.split(":")[0]
+    base = {"n_axles": "15", "spacing": "6", "axle_mass": "20000"}
+    base[key] = train.split(": ", 1)[1]
+    p = tmp_path / "t.yaml"
+    p.write_text(_BRIDGE + "train: {" + ", ".join(f"{k}: {v}" for k, v in base.items()) + "}\n")
+    with pytest.raises(InputError) as exc:
+        load_input(p)
+    msg = str(exc.value)
+    assert f": {path}: " in msg and "\n" not in msg
+    for w in words:
+        assert w in msg
+
+
+def test_ton_is_not_tonne_in_pint():
+    """Why 'ton' is refused: pint's ton is the US short ton, 2000 lb = 907.18474 kg (NIST)."""
+    import pint
+
+    assert pint.UnitRegistry().Quantity("1 ton").to("kg").magnitude == pytest.approx(907.18474)
+
+
+@pytest.mark.parametrize(
+    ("value", "kind", "si"),
+    [
+        ("2.4e7 kNm^2", "flexural_rigidity", 2.4e10),
+        ("2.4e7 kN·m²", "flexural_rigidity", 2.4e10),
+        ("2.4e7 kN⋅m^2", "flexural_rigidity", 2.4e10),
+        ("3e4 MNm2", None, None),  # no power sign: not accepted (control)
+        ("24 GNm²", "flexural_rigidity", 2.4e10),
+        ("5 nm", "length", 5e-9),  # nanometre is not newton-metre
+    ],
+)
+def test_engineers_spellings(value, kind, si):
+    if kind is None:
+        with pytest.raises(ValueError):
+            to_si(value, "flexural_rigidity")
+        return
+    assert to_si(value, kind) == pytest.approx(si, rel=1e-12)
+
+
+@pytest.mark.parametrize(("text", "zeta"), [("1.35 %", 0.0135), ("2%", 0.02), ("0.5 %", 0.005)])
+def test_damping_ratio_percent(valid_input, text, zeta):
+    valid_input["bridge"]["damping_ratio"] = text
+    assert validate_input(valid_input).bridge.damping_ratio == pytest.approx(zeta, rel=1e-15)
+
+
+def test_damping_ratio_percent_out_of_range(valid_input):
+    valid_input["bridge"]["damping_ratio"] = "150 %"
+    with pytest.raises(InputError, match=r"\[0, 1\)"):
+        validate_input(valid_input)
+
+
+def test_numpy_scalars_and_pint_quantities_through_check_bridge():
+    import numpy as np
+    import pint
+
+    from calc import check_bridge
+
+    u = pint.UnitRegistry()
+    plain = {
+        "bridge": {"span": 20.0, "EI": 1.0e10, "mass_per_length": 1.0e4, "damping_ratio": 0.01},
+        "train": {"n_axles": 15, "spacing": 6.0, "axle_mass": 2.0e4},
+        "analysis": {"harmonics": [1, 2], "n_modes": 3},
+    }
+    odd = {
+        "bridge": {
+            "span": u.Quantity(20, "m"),
+            "EI": np.float32(1.0e10),
+            "mass_per_length": np.int64(10000),
+            "damping_ratio": np.float64(0.01),
+        },
+        "train": {
+            "n_axles": np.int64(15),
+            "spacing": u.Quantity(6000, "mm"),
+            "axle_mass": u.Quantity(20, "t"),
+        },
+        "analysis": {"harmonics": [np.int32(1), np.int64(2)], "n_modes": np.int16(3)},
+    }
+    a, b = check_bridge(plain, confirm=False), check_bridge(odd, confirm=False)
+    assert b.input == a.input and b.v_res == a.v_res
+
+
+def test_pint_quantity_wrong_dimension(valid_input):
+    import pint
+
+    valid_input["bridge"]["span"] = pint.UnitRegistry().Quantity(20, "kg")
+    with pytest.raises(InputError, match=r"bridge\.span: .*length"):
+        validate_input(valid_input)
+
+
+def test_numpy_scalars_through_the_solver():
+    """solver._pos() uses float(): numpy scalars (float32, int64) pass like Python numbers."""
+    import numpy as np
+
+    from solver import simulate
+
+    kw = dict(EI=1e10, rhoA=1e4, span=20.0, n_axles=3, spacing=6.0, axle_mass=2e4, speed=50.0)
+    ref = simulate(**kw)
+    odd = simulate(**{**kw, "EI": np.float32(1e10), "n_axles": np.int64(3), "speed": np.float64(50)})
+    assert np.allclose(np.asarray(ref.w_n), np.asarray(odd.w_n))
