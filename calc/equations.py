@@ -31,18 +31,21 @@ F = TypeVar("F", bound=Callable[..., float])
 
 @dataclass(frozen=True)
 class Formula:
-    """LaTeX of one equation: ``symbol = expression`` and where it comes from."""
+    """LaTeX of one equation: ``symbol = expression``, where it comes from, and the expression
+    with ``$name`` where the number of argument ``name`` goes (``string.Template`` syntax; see
+    ``calc.formulas.working_step``)."""
 
     symbol: str
     expression: str
     ref: str
+    subst: str = ""
 
 
-def equation(symbol: str, expression: str, ref: str) -> Callable[[F], F]:
-    """Attach the formula's LaTeX and reference to an equation function."""
+def equation(symbol: str, expression: str, ref: str, subst: str = "") -> Callable[[F], F]:
+    """Attach the formula's LaTeX, reference and substitution template to an equation function."""
 
     def deco(fn: F) -> F:
-        fn.latex = Formula(symbol, expression, ref)  # type: ignore[attr-defined]
+        fn.latex = Formula(symbol, expression, ref, subst)  # type: ignore[attr-defined]
         return fn
 
     return deco
@@ -53,7 +56,12 @@ def _positive(name: str, value: float) -> None:
         raise ValueError(f"{name} must be a positive finite number, got {value!r}")
 
 
-@equation(r"\omega_n", r"\left(\frac{n\pi}{l}\right)^2\sqrt{\frac{EI}{\rho A}}", "[AK2016] §3")
+@equation(
+    r"\omega_n",
+    r"\left(\frac{n\pi}{l}\right)^2\sqrt{\frac{EI}{\rho A}}",
+    "[AK2016] §3",
+    r"\left(\frac{${n}\pi}{${span}}\right)^2\sqrt{\frac{${EI}}{${rhoA}}}",
+)
 def omega_n(n: int, span: float, EI: float, rhoA: float) -> float:
     """Natural circular frequency of mode n of a simply supported span, [AK2016] §3 (before Eq. 27).
 
@@ -67,14 +75,19 @@ def omega_n(n: int, span: float, EI: float, rhoA: float) -> float:
     return (n * math.pi / span) ** 2 * math.sqrt(EI / rhoA)
 
 
-@equation(r"f_n", r"\frac{\omega_n}{2\pi}", "definition")
+@equation(r"f_n", r"\frac{\omega_n}{2\pi}", "definition", r"\frac{${omega}}{2\pi}")
 def f_n(omega: float) -> float:
     """Natural frequency [Hz] from the circular frequency omega [rad/s]."""
     _positive("omega", omega)
     return omega / (2.0 * math.pi)
 
 
-@equation(r"v_{p,j}", r"\frac{l_m\,\omega_1}{2\pi j}", "[AK2016] Eq. (23)")
+@equation(
+    r"v_{p,j}",
+    r"\frac{l_m\,\omega_1}{2\pi j}",
+    "[AK2016] Eq. (23)",
+    r"\frac{${spacing}\cdot ${omega_1}}{2\pi\cdot ${j}}",
+)
 def v_p(spacing: float, omega_1: float, j: int = 1) -> float:
     """Resonance speed of a train of moving forces, [AK2016] Eq. (23).
 
@@ -88,7 +101,7 @@ def v_p(spacing: float, omega_1: float, j: int = 1) -> float:
     return spacing * omega_1 / (2.0 * math.pi * j)
 
 
-@equation(r"\beta", r"\frac{M}{\rho A\, l}", "[AK2016] §3")
+@equation(r"\beta", r"\frac{M}{\rho A\, l}", "[AK2016] §3", r"\frac{${axle_mass}}{${rhoA}\cdot ${span}}")
 def beta(axle_mass: float, rhoA: float, span: float) -> float:
     """Mass ratio of one moving mass to the beam, [AK2016] §3 (beta = M/(rho A l)).
 
@@ -99,7 +112,12 @@ def beta(axle_mass: float, rhoA: float, span: float) -> float:
     return axle_mass / (rhoA * span)
 
 
-@equation(r"\alpha", r"\left(1 + k\beta\right)^{-1/2}", "[AK2016] Eq. (25)")
+@equation(
+    r"\alpha",
+    r"\left(1 + k\beta\right)^{-1/2}",
+    "[AK2016] Eq. (25)",
+    r"\left(1 + ${k}\cdot ${beta}\right)^{-1/2}",
+)
 def alpha(k: int, beta: float) -> float:
     """Frequency modification factor of the loaded beam, [AK2016] Eq. (25).
 
@@ -113,7 +131,7 @@ def alpha(k: int, beta: float) -> float:
     return 1.0 / math.sqrt(1.0 + k * beta)
 
 
-@equation(r"v_{res,j}", r"\alpha\, v_{p,j}", "[AK2016] Eq. (26)")
+@equation(r"v_{res,j}", r"\alpha\, v_{p,j}", "[AK2016] Eq. (26)", r"${alpha}\cdot ${v_p}")
 def v_res(alpha: float, v_p: float) -> float:
     """Resonance speed of a train of moving masses, [AK2016] Eq. (26) (Eq. 27 for j = 1).
 
@@ -122,7 +140,12 @@ def v_res(alpha: float, v_p: float) -> float:
     return alpha * v_p
 
 
-@equation(r"\bar{\alpha}", r"\left(1 + \beta\,\frac{l}{l_m}\right)^{-1/2}", "[MO]")
+@equation(
+    r"\bar{\alpha}",
+    r"\left(1 + \beta\,\frac{l}{l_m}\right)^{-1/2}",
+    "[MO]",
+    r"\left(1 + ${beta}\cdot\frac{${span}}{${spacing}}\right)^{-1/2}",
+)
 def alpha_mean(beta: float, span: float, spacing: float) -> float:
     """Modification factor with the mean number of masses on the span, [MO].
 
@@ -135,7 +158,12 @@ def alpha_mean(beta: float, span: float, spacing: float) -> float:
     return 1.0 / math.sqrt(1.0 + beta * span / spacing)
 
 
-@equation(r"c_j", r"\left|\cos\left(\frac{\pi j\, l}{l_m}\right)\right|", "[YYH1997]")
+@equation(
+    r"c_j",
+    r"\left|\cos\left(\frac{\pi j\, l}{l_m}\right)\right|",
+    "[YYH1997]",
+    r"\left|\cos\left(\frac{\pi\cdot ${j}\cdot ${span}}{${spacing}}\right)\right|",
+)
 def cancellation(j: int, span: float, spacing: float) -> float:
     """Cancellation factor of the j-th resonance of a train, [YYH1997].
 

@@ -301,6 +301,10 @@ class Advisory(_Result):
 
     code: str = Field(description="Stable identifier, e.g. 'beta_range'.")
     message: str = Field(description="What and why, one sentence.")
+    limits_eq26: bool = Field(
+        default=False,
+        description="True when the input lies outside the range where [AK2016] validated Eq. (26).",
+    )
 
 
 class WorkingStep(_Result):
@@ -408,6 +412,13 @@ class Confirmation(_Result):
 class Check(_Result):
     """A design check: value against limit, with its reference."""
 
+    code: str = Field(
+        default="",
+        description=(
+            "Stable identifier: resonance_in_range, governing_resonance, peak_daf,"
+            " deck_acceleration, wheel_contact or applicability."
+        ),
+    )
     name: str
     value: float | None = Field(description="Computed value, in ``unit``.")
     limit: float | None = Field(description="Limit, in ``unit`` (None: no limit).")
@@ -460,6 +471,19 @@ class RangeSweep(_Result):
     v_max: float
     peaks: list[SweepPeak]
     acc_limit: float = Field(description="[m/s^2]")
+    peak_speed: float | None = Field(
+        default=None,
+        description="Speed of the highest DAF in the range, refined when it is a peak [m/s].",
+    )
+    peak_daf: float | None = Field(default=None, description="DAF at peak_speed [-].")
+    max_at_end: bool = Field(
+        default=False,
+        description="True when the highest DAF sits at an end of the range (not a resonance peak).",
+    )
+    modes_wanted: int | None = Field(
+        default=None,
+        description="Modes the acceleration rule asks for (above n_modes when capped at 50).",
+    )
 
 
 class CheckResult(_Result):

@@ -1,0 +1,234 @@
+"""Stage 4 of check_bridge(): the warnings, one function per rule.
+
+Each rule takes the case, the closed form and the confirmation (None when not run) and returns an
+``Advisory`` or None. Every advisory says itself whether it limits the applicability of Eq. (26)
+(``limits_eq26``); the applicability check reads that flag, so there is no list of codes to keep
+in step with the rules.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+from calc import equations as eq
+from calc.case import Case
+from calc.closed_form import ClosedForm
+from calc.models import Advisory, Confirmation
+
+BETA_RANGE = (0.02, 0.20)
+SPACING_RANGE = (0.3, 0.6)
+PAPER_N = 15
+NEAR_TIE = 0.01
+"""Another train position within this fraction of the maximum static deflection is a near-tie."""
+OMEGA_AGREEMENT = 2.0
+"""[AK2016] Fig. 7: moving mass and moving oscillator agree for Omega >= 2."""
+
+Rule = Callable[[Case, ClosedForm, Confirmation | None], Advisory | None]
+
+
+def beta_range(case: Case, cf: ClosedForm, conf: Confirmation | None) -> Advisory | None:
+    """beta outside the range of [AK2016] Table 1."""
+    if BETA_RANGE[0] <= cf.beta <= BETA_RANGE[1]:
+        return None
+    return Advisory(
+        code="beta_range",
+        limits_eq26=True,
+        message=(
+            f"beta = {cf.beta:.3g} is outside the range the paper studied ({BETA_RANGE[0]}-"
+            f"{BETA_RANGE[1]}); Eq. (26) is not validated there, rely on the sweep."
+        ),
+    )
+
+
+def spacing_range(case: Case, cf: ClosedForm, conf: Confirmation | None) -> Advisory | None:
+    """l_m/l outside the range of [AK2016] Table 1."""
+    ratio = case.solver.spacing / case.solver.span
+    if SPACING_RANGE[0] <= ratio <= SPACING_RANGE[1]:
+        return None
+    return Advisory(
+        code="spacing_range",
+        limits_eq26=True,
+        message=(
+            f"l_m/l = {ratio:.3g} is outside the range the paper studied ({SPACING_RANGE[0]}-"
+            f"{SPACING_RANGE[1]}); Eq. (26) is not validated there, rely on the sweep."
+        ),
+    )
+
+
+def single_mass(case: Case, cf: ClosedForm, conf: Confirmation | None) -> Advisory | None:
+    """One mass: no periodic excitation."""
+    if case.solver.n_axles != 1:
+        return None
+    return Advisory(
+        code="single_mass",
+        message=(
+            "a single mass gives no periodic excitation: v_p,j and v_res,j are the speeds at"
+            " which a train of this spacing would resonate, not resonances of this load."
+        ),
+    )
+
+
+def train_length(case: Case, cf: ClosedForm, conf: Confirmation | None) -> Advisory | None:
+    """A train that never fills the span (train_short) or shorter than the paper's (few_masses)."""
+    s = case.solver
+    fits = math.floor(s.span / s.spacing) + 1
+    if s.n_axles < fits:
+        return Advisory(
+            code="train_short",
+            limits_eq26=True,
+            message=(
+                f"N = {s.n_axles} masses never fill the span ({fits} fit at spacing"
+                f" {s.spacing:g} m); k is limited by N and no steady state forms."
+            ),
+        )
+    if s.n_axles < PAPER_N:
+        return Advisory(
+            code="few_masses",
+            limits_eq26=True,
+            message=(
+                f"N = {s.n_axles} is below the trains the paper studied (N = 15, 25); resonance"
+                " builds up over fewer cycles and the peak is broader."
+            ),
+        )
+    return None
+
+
+def k_near_tie(case: Case, cf: ClosedForm, conf: Confirmation | None) -> Advisory | None:
+    """Another number of masses on the span gives almost the same static deflection."""
+    st, k = cf.static, cf.k
+    others = {n: f for n, f in st.best_by_count.items() if n != k}
+    if not others:
+        return None
+    n2, f2 = max(others.items(), key=lambda kv: kv[1])
+    if f2 < st.deflection * (1 - NEAR_TIE):
+        return None
+    return Advisory(
+        code="k_near_tie",
+        message=(
+            f"k is a near-tie: {n2} masses give {f2:.4f} W_stat against {st.deflection:.4f}"
+            f" with k = {k} ({100 * (1 - f2 / st.deflection):.2f} % less); alpha with"
+            f" k = {n2} would be {eq.alpha(n2, cf.beta):.4f}."
+        ),
+    )
+
+
+def few_modes(case: Case, cf: ClosedForm, conf: Confirmation | None) -> Advisory | None:
+    """Fewer modes than the paper's three."""
+    n = case.input.analysis.n_modes
+    if n >= 3:
+        return None
+    return Advisory(code="few_modes", message=f"n_modes = {n}; the paper used 3 modes.")
+
+
+def damping(case: Case, cf: ClosedForm, conf: Confirmation | None) -> Advisory | None:
+    """Damping in the moving-mass runs (the paper is undamped)."""
+    z = case.damping.zeta_mass
+    if z <= 0:
+        return None
+    return Advisory(
+        code="damping",
+        message=(
+            f"damping ratio {z:g} > 0: the paper validated Eq. (26) without"
+            " damping; damping lowers the peaks and shifts the resonance speed little."
+        ),
+    )
+
+
+def no_speed_range(case: Case, cf: ClosedForm, conf: Confirmation | None) -> Advisory | None:
+    """No line.max_speed: no speed-range checks."""
+    if case.speed_range is not None:
+        return None
+    return Advisory(
+        code="no_speed_range",
+        message=(
+            "line.max_speed is not given: the speed-range design checks (resonance in range,"
+            " deck acceleration, wheel contact) were not run."
+        ),
+    )
+
+
+def primary_cancelled(case: Case, cf: ClosedForm, conf: Confirmation | None) -> Advisory | None:
+    """The primary resonance is suppressed by the span/spacing ratio [YYH1997]."""
+    h1 = cf.primary
+    if not h1.cancelled:
+        return None
+    return Advisory(
+        code="primary_cancelled",
+        limits_eq26=True,
+        message=(
+            f"the primary resonance is suppressed (|cos(pi l/l_m)| = {h1.cancellation:.3f},"
+            f" l/l_m = {case.solver.span / case.solver.spacing:.3g}); harmonic"
+            f" j = {cf.governing_harmonic} governs, and the sweep's primary peak is weak."
+        ),
+    )
+
+
+def no_primary_peak(case: Case, cf: ClosedForm, conf: Confirmation | None) -> Advisory | None:
+    """The confirmation's DAF maximum sits at an end of its searched range."""
+    if conf is None or conf.peak_inside:
+        return None
+    return Advisory(
+        code="no_primary_peak",
+        limits_eq26=True,
+        message=(
+            f"the moving-mass DAF has no peak inside the searched range"
+            f" {conf.settings.v_min:.3g}-{conf.settings.v_max:.3g} m/s: its maximum sits at the"
+            f" end, v = {conf.v_true:.3g} m/s, so alpha_true = {conf.alpha_true:.4f} is not a"
+            " resonance (a single mass, or a cancelled primary resonance); Eq. (26) is not"
+            " confirmed."
+        ),
+    )
+
+
+def suspension_omega(case: Case, cf: ClosedForm) -> float | None:
+    """Omega = sqrt(K_s/M)/omega_1 of sprung axles, or None for unsprung masses."""
+    tr = case.input.train
+    if tr.suspension_stiffness is None:
+        return None
+    return eq.omega_ratio(tr.suspension_stiffness, tr.axle_mass, cf.omega_1)
+
+
+def suspension_soft(case: Case, cf: ClosedForm, conf: Confirmation | None) -> Advisory | None:
+    """Sprung axles with Omega < 2: the moving-mass model may not represent them ([AK2016] Fig. 7)."""
+    om = suspension_omega(case, cf)
+    if om is None or om >= OMEGA_AGREEMENT:
+        return None
+    o = conf.oscillator if conf is not None else None
+    diff = (
+        f"; for this bridge the oscillator's primary resonance is"
+        f" {o.speed_diff_pct:+.2f} % in speed and {o.daf_diff_pct:+.1f} % in DAF from"
+        " the moving-mass one"
+        if o is not None
+        else "; run the confirmation to compute the difference for this bridge"
+    )
+    return Advisory(
+        code="suspension_soft",
+        limits_eq26=True,
+        message=(
+            f"Omega = sqrt(K_s/M)/omega_1 = {om:.2f} < {OMEGA_AGREEMENT:g}: outside the"
+            " range where the paper found the moving-mass resonance speed close to the moving"
+            f" oscillator's (Fig. 7){diff}."
+        ),
+    )
+
+
+RULES: tuple[Rule, ...] = (
+    beta_range,
+    spacing_range,
+    single_mass,
+    train_length,
+    k_near_tie,
+    few_modes,
+    damping,
+    no_speed_range,
+    primary_cancelled,
+    no_primary_peak,
+    suspension_soft,
+)
+"""Every rule, in the order the warnings are listed."""
+
+
+def advise(case: Case, cf: ClosedForm, conf: Confirmation | None) -> tuple[Advisory, ...]:
+    """Stage 4: the advisories of every rule that fires, in RULES order."""
+    return tuple(a for rule in RULES if (a := rule(case, cf, conf)) is not None)

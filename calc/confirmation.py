@@ -1,0 +1,188 @@
+"""Stage 3 of check_bridge(): the numerical confirmation of Eq. (26) by moving-mass runs
+([AK2016] Eq. 1-22): the primary peak, two convergence runs, the DAF spectra, three time
+histories and, for sprung axles, the moving-oscillator peak ([AK2016] Figs 6-7).
+
+Units: SI (m/s, s). The solver is imported here, on first use.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from calc import equations as eq
+from calc.case import MAX_MODES, SEARCH_HIGH, SEARCH_LOW, SPECTRUM_POINTS, SPECTRUM_RANGE, Case
+from calc.closed_form import ClosedForm
+from calc.models import (
+    Confirmation,
+    Convergence,
+    History,
+    OscillatorComparison,
+    SolverSettings,
+    Spectrum,
+)
+
+Progress = Callable[[float, str], None]
+
+HISTORY_POINTS = 800
+RTOL = 1e-3
+CONVERGED_PCT = 0.5
+"""Convergence indicator: changes of peak DAF and alpha_true below this [%] count as converged."""
+CONVERGENCE_BRACKET = 0.05
+"""Relative half-width of the speed bracket in which the convergence runs re-locate the peak."""
+
+
+def _thin(t: Any, w: Any, n: int) -> tuple[list[float], list[float]]:
+    import numpy as np
+
+    t = np.asarray(t)
+    w = np.asarray(w)
+    if len(t) > n:
+        idx = np.unique(
+            np.concatenate([np.linspace(0, len(t) - 1, n).astype(int), [int(np.argmax(w))]])
+        )
+        t, w = t[idx], w[idx]
+    return t.tolist(), w.tolist()
+
+
+def _pct(x: float, ref: float) -> float:
+    return 100.0 * (x - ref) / ref
+
+
+def confirm(case: Case, cf: ClosedForm, progress: Progress | None = None) -> Confirmation:
+    """Stage 3: locate the primary moving-mass resonance and compare it with Eq. (26)."""
+    import numpy as np
+
+    import solver
+
+    tr = case.input.train
+    n_modes = case.input.analysis.n_modes
+    args = dict(case.solver.kwargs(), **case.solver_options())
+    z_m, z_f = case.damping.zeta_mass, case.damping.zeta_force
+    vp = cf.v_p
+    steps = solver.DEFAULT_STEPS_PER_PERIOD
+    lo = SEARCH_LOW * min(cf.alpha, cf.alpha_mean) * vp
+    hi = SEARCH_HIGH * vp
+
+    def tell(frac: float, what: str) -> None:
+        if progress is not None:
+            progress(frac, what)
+
+    tell(0.0, "primary moving-mass peak")
+    mass_peak = dict(args, model="mass", rtol=RTOL, damping=z_m)
+    peak = solver.find_resonance(
+        **mass_peak, v_min=lo, v_max=hi, n_modes=n_modes, steps_per_period=steps
+    )
+    tell(0.2, "convergence: half time step")
+    # The convergence runs re-locate the same peak, searched within CONVERGENCE_BRACKET of it.
+    v0 = float(peak.speed)
+    near = dict(
+        v_min=max(lo, v0 / (1 + CONVERGENCE_BRACKET)), v_max=min(hi, v0 * (1 + CONVERGENCE_BRACKET))
+    )
+    peak_dt = solver.find_resonance(
+        **mass_peak, **near, n_modes=n_modes, steps_per_period=2 * steps
+    )
+    tell(0.4, "convergence: two more modes")
+    peak_m = solver.find_resonance(
+        **mass_peak, **near, n_modes=min(n_modes + 2, MAX_MODES), steps_per_period=steps
+    )
+    tell(0.6, "DAF spectra")
+    speeds = np.linspace(SPECTRUM_RANGE[0] * vp, SPECTRUM_RANGE[1] * vp, SPECTRUM_POINTS)
+    d_force = solver.daf_spectrum(
+        **args, speeds=speeds, model="force", n_modes=n_modes, steps_per_period=steps, damping=z_f
+    )
+    tell(0.75, "DAF spectra")
+    d_mass = solver.daf_spectrum(
+        **args, speeds=speeds, model="mass", n_modes=n_modes, steps_per_period=steps, damping=z_m
+    )
+    tell(0.9, "time histories")
+    histories = []
+    for label, v in (
+        ("true resonance v_true", peak.speed),
+        ("Eq. (26) v_res", cf.v_res),
+        ("moving force v_p", vp),
+    ):
+        h = solver.simulate(
+            **args,
+            speed=float(v),
+            model="mass",
+            n_modes=n_modes,
+            steps_per_period=steps,
+            damping=z_m,
+        )
+        t, w = _thin(h.t, h.w_n, HISTORY_POINTS)
+        histories.append(History(label=label, speed=float(v), t=t, w_n=w, daf=float(h.daf)))
+    osc = None
+    if tr.suspension_stiffness is not None:
+        tell(0.95, "moving oscillators")
+        oargs = dict(
+            args,
+            suspension_stiffness=tr.suspension_stiffness,
+            suspension_damping=tr.suspension_damping,
+        )
+        o_peak = solver.find_resonance(
+            **oargs,
+            v_min=0.6 * lo,
+            v_max=hi,
+            model="oscillator",
+            n_modes=n_modes,
+            rtol=RTOL,
+            steps_per_period=steps,
+            damping=z_m,
+        )
+        o_spec = solver.daf_spectrum(
+            **oargs,
+            speeds=speeds,
+            model="oscillator",
+            n_modes=n_modes,
+            steps_per_period=steps,
+            damping=z_m,
+        )
+        osc = OscillatorComparison(
+            omega_ratio=eq.omega_ratio(tr.suspension_stiffness, tr.axle_mass, cf.omega_1),
+            v_true=float(o_peak.speed),
+            alpha_true=float(o_peak.speed) / vp,
+            daf_true=float(o_peak.daf),
+            speed_diff_pct=_pct(float(o_peak.speed), float(peak.speed)),
+            daf_diff_pct=_pct(float(o_peak.daf), float(peak.daf)),
+            daf_spectrum=np.asarray(o_spec).tolist(),
+        )
+    tell(1.0, "done")
+
+    a_true = float(peak.speed) / vp
+    edge = 2.0 * RTOL
+    peak_inside = lo * (1 + edge) < float(peak.speed) < hi * (1 - edge)
+    conv = dict(
+        daf_change_dt_pct=abs(_pct(float(peak_dt.daf), float(peak.daf))),
+        alpha_change_dt_pct=abs(_pct(float(peak_dt.speed), float(peak.speed))),
+        daf_change_modes_pct=abs(_pct(float(peak_m.daf), float(peak.daf))),
+        alpha_change_modes_pct=abs(_pct(float(peak_m.speed), float(peak.speed))),
+    )
+    return Confirmation(
+        alpha_true=a_true,
+        v_true=float(peak.speed),
+        peak_inside=peak_inside,
+        v_true_kmh=eq.ms_to_kmh(float(peak.speed)),
+        daf_true=float(peak.daf),
+        daf_at_v_res=histories[1].daf,
+        daf_at_v_p=histories[2].daf,
+        err_eq26_pct=_pct(cf.alpha, a_true),
+        err_mean_pct=_pct(cf.alpha_mean, a_true),
+        spectrum=Spectrum(
+            speeds=speeds.tolist(),
+            daf_force=np.asarray(d_force).tolist(),
+            daf_mass=np.asarray(d_mass).tolist(),
+        ),
+        histories=histories,
+        settings=SolverSettings(
+            n_modes=n_modes,
+            steps_per_period=steps,
+            damping=z_m,
+            v_min=lo,
+            v_max=hi,
+            n_speeds=SPECTRUM_POINTS,
+            rtol=RTOL,
+        ),
+        oscillator=osc,
+        convergence=Convergence(**conv, converged=all(v < CONVERGED_PCT for v in conv.values())),
+    )
