@@ -34,11 +34,15 @@ SPECTRUM_RANGE = (0.3, 1.2)
 SEARCH_LOW, SEARCH_HIGH = 0.8, 1.05
 """The primary peak is searched in [SEARCH_LOW min(alpha, alpha_mean) v_p, SEARCH_HIGH v_p]."""
 
-MAX_WORK = 4.0e10
-"""Cap on the estimated work of one check, in mass-mode operations (RK4 steps x masses on the
-span x modes^2, summed over every passage of every stage). This machine's kernel does about
-2e8 of them per second and core (measured: benchmarks/bench_checks.py), so the cap is a few
-minutes of one core; the default example needs about 1 % of it."""
+STEP_COST = (1.0, 0.1, 0.05)
+"""Wall time of one RK4 step of the solver [microseconds] ~ c0 + c1 n + c2 m^2 (n modes, m masses
+on the span), fitted to single passages on the 2-core development machine (n = 3-40, m = 2-251:
+0.5-7 us per step for m = 2, 150-180 us for m = 51, 2900 us for m = 251; within a factor 2)."""
+MAX_WORK = 3.0e8
+"""Cap on the estimated work of one check [microseconds of one core]: 5 minutes. The default
+example needs about 1 % of it, the same with 12 modes about 30 %."""
+SECONDS_PER_UNIT = 1e-6
+"""Work units are microseconds."""
 MAX_HISTORY_BYTES = 2 * 1024**3
 """Cap on the memory of one time history kept by a passage (t, w, w_n, acceleration, and the
 contact force and body displacement of every mass at every step, 8-byte floats) [bytes]."""
@@ -92,11 +96,11 @@ class WorkEstimate:
     steps: float
     """RK4 steps, all passages."""
     work: float
-    """Mass-mode operations (steps x masses on span x modes^2), all passages."""
+    """Estimated wall time of one core, all passages [microseconds] (see STEP_COST)."""
     history_bytes: float
     """Memory of the largest time history kept by one passage [bytes]."""
     by_stage: dict[str, float]
-    """Work of each stage, mass-mode operations."""
+    """Work of each stage, in the units of ``work``."""
 
 
 @dataclass(frozen=True)
@@ -230,8 +234,7 @@ def estimate_work(
     """Work of every passage the confirmation and the range sweep will run.
 
     A passage at speed v takes ((N-1) l_m + l)/v of forced time in RK4 steps of T_n/spp (T_n the
-    period of the highest mode); each step costs about (masses on the span) x n^2 operations (the
-    modal mass matrix). Summed over the speeds of every stage. v_p: Eq. (23) j = 1 [m/s];
+    period of the highest mode); each step costs STEP_COST (n modes, m masses on the span). Summed over the speeds of every stage. v_p: Eq. (23) j = 1 [m/s];
     alpha_low: min(alpha, alpha_mean) [-]. None when no solver run is asked for.
     """
     if not confirm:
@@ -245,7 +248,8 @@ def estimate_work(
     def add(stage: str, p: int, steps: float, modes: int) -> None:
         nonlocal passages
         passages += p
-        stages[stage] = stages.get(stage, 0.0) + steps * m * modes**2
+        c0, c1, c2 = STEP_COST
+        stages[stage] = stages.get(stage, 0.0) + steps * (c0 + c1 * modes + c2 * m * m)
 
     total_steps = 0.0
     for modes, s in ((n, spp), (n, 2 * spp), (min(n + 2, MAX_MODES), spp)):
@@ -284,9 +288,9 @@ def refuse_if_too_large(case: Case) -> None:
     if est.work > MAX_WORK:
         worst = max(est.by_stage, key=lambda s: est.by_stage[s])
         raise InputError(
-            f"{case.source}: the sweeps would need about {est.work:.2g} mass-mode operations"
+            f"{case.source}: the sweeps would take about {est.work * SECONDS_PER_UNIT / 60:.3g} min"
             f" ({est.passages} passages, {est.steps:.2g} RK4 steps, most in the {worst}), above"
-            f" the cap {MAX_WORK:.2g} (minutes of one core): reduce analysis.n_modes"
+            f" the cap of {MAX_WORK * SECONDS_PER_UNIT / 60:.0f} min: reduce analysis.n_modes"
             f" (= {an.n_modes}) or train.n_axles (= {tr.n_axles}), raise train.spacing"
             f" (= {tr.spacing:g} m) or line.min_speed, or set analysis.confirm: false"
         )

@@ -25,7 +25,7 @@ def latex_number(x: float | int, sig: int = 4, *, trim: bool = False) -> str:
     """LaTeX of a number with ``sig`` significant figures: ``1.234\\times10^{6}`` outside 1e-3..1e5.
 
     Integers and integral floats below 1e5 print without decimals. Rounding that carries into a
-    new digit is handled before the exponent is chosen (0.00099996 -> 1.000\\times10^{-3}).
+    new digit keeps ``sig`` figures (0.00099996 -> 1.000\\times10^{-3}, 9.99996 -> 10.00).
     trim: drop trailing zeros of the mantissa (used for the substituted numbers, "0.5", "25").
     Raises TypeError for a boolean, ValueError for a non-finite number.
     """
@@ -38,10 +38,13 @@ def latex_number(x: float | int, sig: int = 4, *, trim: bool = False) -> str:
     x = float(x)
     if x.is_integer() and abs(x) < 1e5:
         return str(int(x))
-    # the exponent of the number as rounded to sig figures (so 9.9996 -> 10.00, e = 1)
-    e = int(f"{x:.{sig - 1}e}".split("e")[1])
+    e = math.floor(math.log10(abs(x)))
     if -3 <= e < 5:
-        s = f"{x:.{max(sig - 1 - e, 0)}f}"
+        decimals = max(sig - 1 - e, 0)
+        s = f"{x:.{decimals}f}"
+        # rounding may add a digit (9.9996 -> 10.000): one decimal fewer
+        if len(s.replace("-", "").replace(".", "").lstrip("0")) > sig and decimals > 0:
+            s = f"{x:.{decimals - 1}f}"
         exp = None
     else:
         mant, _, ex = f"{x:.{sig - 1}e}".partition("e")

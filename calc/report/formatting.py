@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import math
 
+from calc.formulas import latex_number
+
 __all__ = [
     "fmt_alpha",
     "fmt_daf",
@@ -112,20 +114,6 @@ def fmt_input(x: float | None) -> str:
     mant, exp = f"{float(x):.5e}".split("e")
     mant = mant.rstrip("0").rstrip(".")
     return f"{mant}\u00d710{str(int(exp)).translate(_SUPERSCRIPT)}"
-
-
-def latex_number(x: float | int, sig: int = 4) -> str:
-    """LaTeX of a number with ``sig`` significant figures (``1.234\\times10^{6}``)."""
-    if isinstance(x, bool):
-        raise TypeError("a boolean is not a number")
-    if isinstance(x, int):
-        return str(x)
-    if _bad(x):
-        raise ValueError(f"cannot typeset the non-finite number {x!r}")
-    if float(x).is_integer() and abs(x) < 1e5:
-        return str(int(x))
-    mant, exp = _sig_parts(float(x), sig)
-    return mant if exp is None else rf"{mant}\times10^{{{exp}}}"
 
 
 def latex_unit(unit: str | None) -> str:
