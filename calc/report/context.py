@@ -14,6 +14,8 @@ import os
 from dataclasses import dataclass
 from typing import Any
 
+from calc.formulas import equation_parts
+from calc.models import CheckResult, WorkingStep
 from calc.report import formatting as fm
 from calc.report import plots
 from calc.report.errors import FormulaError
@@ -56,23 +58,13 @@ def _value_latex(value: float, unit: str) -> str:
     return fm.latex_number(value) + fm.latex_unit(unit)
 
 
-def _step(ws: Any) -> Step:
+def _step(ws: WorkingStep) -> Step:
     """Typeset a WorkingStep as symbol = expression = substituted = result [unit]."""
-    sym = ws.latex_symbol.strip()
-    expr = (ws.latex_expr or "").strip()
-    subst = (ws.latex_subst or "").strip()
     try:
         result = _value_latex(ws.value, ws.unit)
     except (TypeError, ValueError) as exc:
         raise FormulaError(f"working step {ws.symbol!r}: {exc}") from exc
-    first = [sym]
-    if expr:
-        first.append(expr)
-    rest = []
-    if subst and subst != expr:
-        rest.append(subst)
-    if result != subst:
-        rest.append(result)
+    first, rest = equation_parts(ws.latex_symbol, ws.latex_expr, ws.latex_subst, result)
     full = " = ".join(first + rest)
     one = typeset(full)
     if one.width_px <= WORKING_WIDTH_PX or not rest:
@@ -90,7 +82,7 @@ def _step(ws: Any) -> Step:
     )
 
 
-def _meta(res: Any) -> dict[str, str]:
+def _meta(res: CheckResult) -> dict[str, str]:
     rep = res.input.report
     return {
         "title": _text(rep.title) or "Resonance-speed check",
@@ -99,14 +91,14 @@ def _meta(res: Any) -> dict[str, str]:
         "prepared_by": _text(rep.prepared_by),
         "checked_by": _text(rep.checked_by),
         "revision": _text(rep.revision) or "\u2013",
-        "date": _text(getattr(rep, "date", None)) or _today(),
+        "date": _text(rep.date) or _today(),
         "version": _text(res.version),
         "sha256": _text(res.input_sha256),
-        "train_name": _text(getattr(res.input.train, "name", None)),
+        "train_name": _text(res.input.train.name),
     }
 
 
-def _inputs(res: Any) -> list[dict[str, str]]:
+def _inputs(res: CheckResult) -> list[dict[str, str]]:
     b, t, li, an = res.input.bridge, res.input.train, res.input.line, res.input.analysis
     rows = [
         ("Span", "l", "", fm.fmt_input(b.span), "m", "bridge.span"),
@@ -135,7 +127,7 @@ def _inputs(res: Any) -> list[dict[str, str]]:
             "line.max_speed",
         ),
     ]
-    ks = getattr(t, "suspension_stiffness", None)
+    ks = t.suspension_stiffness
     if ks is not None:
         rows += [
             (
@@ -150,13 +142,12 @@ def _inputs(res: Any) -> list[dict[str, str]]:
                 "Suspension damping per axle",
                 "c",
                 "s",
-                fm.fmt_input(getattr(t, "suspension_damping", 0.0)),
+                fm.fmt_input(t.suspension_damping),
                 "N s/m",
                 "train.suspension_damping",
             ),
         ]
-    if getattr(li, "min_speed", None) is not None:
-        rows.append(
+    rows.append(
             (
                 "Lower end of the checked speeds",
                 "v",
@@ -166,8 +157,7 @@ def _inputs(res: Any) -> list[dict[str, str]]:
                 "line.min_speed",
             )
         )
-    if getattr(li, "design_speed_factor", None) is not None:
-        rows.append(
+    rows.append(
             (
                 "Design speed / line speed",
                 "",
@@ -193,7 +183,7 @@ def _inputs(res: Any) -> list[dict[str, str]]:
     return [dict(zip(keys, r, strict=True)) for r in rows]
 
 
-def _harmonics(res: Any) -> list[dict[str, Any]]:
+def _harmonics(res: CheckResult) -> list[dict[str, Any]]:
     out = []
     for h in res.harmonics:
         out.append(
@@ -206,7 +196,7 @@ def _harmonics(res: Any) -> list[dict[str, Any]]:
                 "v_res_mean": fm.fmt_ms(h.v_res_mean),
                 "v_res_mean_kmh": fm.fmt_kmh(h.v_res_mean),
                 "cancellation": fm.fmt_fixed(h.cancellation, 3),
-                "amplitude": fm.fmt_fixed(getattr(h, "amplitude", float("nan")), 3),
+                "amplitude": fm.fmt_fixed(h.amplitude, 3),
                 "cancelled": bool(h.cancelled),
                 "governing": h.j == res.governing_harmonic,
             }
@@ -214,11 +204,11 @@ def _harmonics(res: Any) -> list[dict[str, Any]]:
     return out
 
 
-def _confirmation(res: Any) -> dict[str, Any] | None:
+def _confirmation(res: CheckResult) -> dict[str, Any] | None:
     c = res.confirmation
     if c is None:
         return None
-    osc_curve = getattr(getattr(c, "oscillator", None), "daf_spectrum", None)
+    osc_curve = c.oscillator.daf_spectrum if c.oscillator is not None else None
     spectrum = plots.daf_spectrum_svg(
         c.spectrum.speeds,
         c.spectrum.daf_force,
@@ -268,7 +258,7 @@ def _confirmation(res: Any) -> dict[str, Any] | None:
             "ref": "[AK2016] Eq. (1)–(22)",
         },
     ]
-    osc = getattr(c, "oscillator", None)
+    osc = c.oscillator
     oscillator = None
     if osc is not None:
         oscillator = {
@@ -309,7 +299,7 @@ def _confirmation(res: Any) -> dict[str, Any] | None:
                 "label": h.label,
                 "v": fm.fmt_ms(h.speed),
                 "v_kmh": fm.fmt_kmh(h.speed),
-                "daf": fm.fmt_daf(getattr(h, "daf", max(h.w_n) if h.w_n else None)),
+                "daf": fm.fmt_daf(h.daf),
             }
             for h in c.histories
         ],
@@ -322,7 +312,7 @@ def _confirmation(res: Any) -> dict[str, Any] | None:
             "v_max": fm.fmt_ms(s.v_max),
             "v_max_kmh": fm.fmt_kmh(s.v_max),
             "n_speeds": str(s.n_speeds),
-            "rtol": fm.fmt_sig(getattr(s, "rtol", None), 2),
+            "rtol": fm.fmt_sig(s.rtol, 2),
         },
         "convergence": {
             "daf_change_dt_pct": fm.fmt_pct(cv.daf_change_dt_pct),
@@ -350,16 +340,7 @@ def _quantity_text(x: float | None, unit: str) -> str:
     return fm.fmt_sig(x)
 
 
-def _status(ch: Any) -> str:
-    st = getattr(ch, "status", None)
-    if isinstance(st, str) and st:
-        return st
-    if getattr(ch, "informative", False):
-        return "OK" if ch.passed else "NOTE"
-    return "PASS" if ch.passed else "FAIL"
-
-
-def _checks(res: Any) -> list[dict[str, Any]]:
+def _checks(res: CheckResult) -> list[dict[str, Any]]:
     out = []
     for ch in res.checks:
         out.append(
@@ -370,8 +351,9 @@ def _checks(res: Any) -> list[dict[str, Any]]:
                 "unit": _unit_text(ch.unit),
                 "utilisation": fm.fmt_fixed(ch.utilisation, 2),
                 "passed": bool(ch.passed),
-                "informative": bool(getattr(ch, "informative", False)),
-                "status": _status(ch),
+                "code": ch.code,
+                "informative": ch.informative,
+                "status": ch.status,
                 "reference": ch.reference,
                 "note": ch.note or "",
             }
@@ -379,13 +361,13 @@ def _checks(res: Any) -> list[dict[str, Any]]:
     return out
 
 
-def _range_sweep(res: Any) -> dict[str, Any] | None:
-    rs = getattr(res, "range_sweep", None)
+def _range_sweep(res: CheckResult) -> dict[str, Any] | None:
+    rs = res.range_sweep
     if rs is None:
         return None
     peaks = [p.speed for p in rs.peaks]
     svg = plots.range_sweep_svg(
-        rs.speeds, rs.daf, rs.acc_max, rs.acc_limit, getattr(res, "speed_range", None), peaks
+        rs.speeds, rs.daf, rs.acc_max, rs.acc_limit, res.speed_range, peaks
     )
     return {
         "svg": svg_data_uri(svg),
@@ -412,10 +394,8 @@ def _range_sweep(res: Any) -> dict[str, Any] | None:
     }
 
 
-def _damping(res: Any) -> dict[str, str] | None:
-    d = getattr(res, "damping", None)
-    if d is None:
-        return None
+def _damping(res: CheckResult) -> dict[str, str]:
+    d = res.damping
     return {
         "zeta_mass_pct": fm.fmt_sig(100.0 * d.zeta_mass, 3),
         "zeta_force_pct": fm.fmt_sig(100.0 * d.zeta_force, 3),
@@ -425,15 +405,9 @@ def _damping(res: Any) -> dict[str, str] | None:
 
 
 def _validation() -> dict[str, Any]:
-    """This tool against the paper's Table 1, from ``calc.validation.table1_rows()``.
+    """This tool against the paper's Table 1, from ``calc.validation.table1_rows()``."""
+    from calc.validation import table1_rows
 
-    Only a missing module leaves the appendix as a marked TODO; an error inside
-    ``table1_rows()`` propagates (the note is not printed with a broken validation table).
-    """
-    try:
-        from calc.validation import table1_rows
-    except ImportError:
-        return {"available": False, "rows": []}
     rows = []
     for r in table1_rows():
         rows.append(
@@ -451,10 +425,46 @@ def _validation() -> dict[str, Any]:
                 "err_eq25_pct": fm.fmt_pct(r["err_eq25_pct"]),
             }
         )
-    return {"available": True, "rows": rows}
+    return {"rows": rows}
 
 
-def build_context(res: Any) -> dict[str, Any]:
+def _in_range(res: CheckResult, v: float) -> bool | None:
+    """Whether speed v [m/s] lies in the checked range (None without a range)."""
+    if res.speed_range is None:
+        return None
+    return res.speed_range[0] <= v <= res.speed_range[1]
+
+
+def _assumptions(res: CheckResult) -> list[str]:
+    """The model's assumptions as sentences, each true of this input (never contradicting it)."""
+    t, an = res.input.train, res.input.analysis
+    sprung = t.suspension_stiffness is not None
+    if not sprung:
+        load = "moving masses without suspension (not oscillators)"
+    else:
+        load = (
+            "Eq. (26) and the design checks treat the axles as moving masses; the sprung axles"
+            f" (K_s = {fm.fmt_input(t.suspension_stiffness)} N/m) "
+            + ("are compared as moving oscillators in section 5" if an.confirm
+               else "are not run as oscillators (analysis.confirm is false)")
+        )
+    n = an.n_modes
+    return [
+        "Euler–Bernoulli beam of constant EI and ρA (no shear deformation, no rotary inertia)"
+        " [AK2016] §2.",
+        "Simply supported single span: W = ∂²W/∂x² = 0 at both supports; mass-normalised mode"
+        " shapes √(2/(ρA l)) sin(iπx/l) [AK2016] §4.",
+        f"Permanent contact between the masses and the beam; no track irregularity; {load}"
+        " [AK2016] §2.",
+        f"N = {t.n_axles} equal masses at equal spacing, all at the same constant speed; the first"
+        " mass enters at x = 0 at t = 0, the beam at rest.",
+        f"{n} mode{'s' if n != 1 else ''} in the coupled equations of motion (the paper uses 3);"
+        f" modal damping ratio ζ = {fm.fmt_input(res.input.bridge.damping_ratio)}"
+        " (the paper: undamped).",
+    ]
+
+
+def build_context(res: CheckResult) -> dict[str, Any]:
     """Everything the note template needs, from a ``CheckResult``."""
     b, t = res.input.bridge, res.input.train
     steps = [_step(ws) for ws in res.working]
@@ -502,9 +512,9 @@ def build_context(res: Any) -> dict[str, Any]:
         "verdict": {
             "passed": res.passed,
             "n_checks": len(res.checks),
-            "n_verifications": sum(1 for c in res.checks if not getattr(c, "informative", False)),
+            "n_verifications": sum(1 for c in res.checks if not c.informative),
             "failed": [
-                c.name for c in res.checks if not c.passed and not getattr(c, "informative", False)
+                c.name for c in res.checks if not c.passed and not c.informative
             ],
             "n_warnings": len(res.warnings),
         },
@@ -526,11 +536,16 @@ def build_context(res: Any) -> dict[str, Any]:
             "max_speed": None if max_speed is None else fm.fmt_ms(max_speed),
             "max_speed_kmh": None if max_speed is None else fm.fmt_kmh(max_speed),
             "suspension_omega": None
-            if getattr(res, "suspension_omega", None) is None
+            if res.suspension_omega is None
             else fm.fmt_sig(res.suspension_omega, 3),
             "primary_cancelled": bool(primary.cancelled) if primary is not None else False,
+            "v_res_in_range": _in_range(res, res.v_res),
+            "v_true_in_range": None
+            if res.confirmation is None
+            else _in_range(res, res.confirmation.v_true),
         },
         "inputs": _inputs(res),
+        "assumptions": _assumptions(res),
         "analysis": {
             "n_modes": str(res.input.analysis.n_modes),
             "damping": fm.fmt_input(b.damping_ratio),
@@ -546,7 +561,7 @@ def build_context(res: Any) -> dict[str, Any]:
         "range_sweep": _range_sweep(res),
         "damping": _damping(res),
         "speed_range": None
-        if getattr(res, "speed_range", None) is None
+        if res.speed_range is None
         else {
             "v_min": fm.fmt_ms(res.speed_range[0]),
             "v_min_kmh": fm.fmt_kmh(res.speed_range[0]),
