@@ -293,3 +293,11 @@ def test_working_numbers_come_from_the_equation_template():
     assert steps["beta"].latex_expr == eq.beta.latex.expression
     assert steps["alpha"].latex_subst == r"\left(1 + 2\cdot 0.03778\right)^{-1/2}"
     assert steps["v_res,1"].latex_subst == r"0.9642\cdot 52.22"
+
+
+def test_case_step_density_is_the_solvers():
+    import solver
+
+    from calc.case import STEPS_PER_PERIOD
+
+    assert STEPS_PER_PERIOD == solver.DEFAULT_STEPS_PER_PERIOD
