@@ -297,7 +297,6 @@ def test_working_numbers_come_from_the_equation_template():
 
 def test_case_step_density_is_the_solvers():
     import solver
-
     from calc.case import STEPS_PER_PERIOD
 
     assert STEPS_PER_PERIOD == solver.DEFAULT_STEPS_PER_PERIOD
