@@ -80,9 +80,12 @@ def test_default_example_closed_form_and_hash_pinned():
 
 def test_primary_resonance_checked_when_harmonics_omit_it():
     # v_res,1 of base(): alpha (k = 3, beta = 0.05) x v_p,1 = 1000 pi 6/800 / sqrt(1.15) = 21.97 m/s,
-    # inside 10-36 m/s. With harmonics [2, 3] the check used to say "no resonance".
+    # inside 15-36 m/s, where v_res,2 = 10.99 and v_res,3 = 7.32 m/s are not. With harmonics
+    # [2, 3] the check used to say "no resonance".
     vres1 = 1000 * math.pi * 6 / 800 / math.sqrt(1 + 3 * 0.05)
-    res = check_bridge(base(analysis={"harmonics": [2, 3]}), confirm=False)
+    res = check_bridge(
+        base(analysis={"harmonics": [2, 3]}, line={"min_speed": 15.0}), confirm=False
+    )
     assert [h.j for h in res.harmonics] == [2, 3]  # the table rows are the ones asked for
     c = next(c for c in res.checks if c.code == "resonance_in_range")
     assert c.passed is False
