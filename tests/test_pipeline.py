@@ -205,7 +205,7 @@ def test_steps_of_one_passage_from_first_principles():
 @pytest.mark.parametrize(
     "over, names",
     [
-        ({"train": {"n_axles": 1000, "spacing": 0.02}}, ["train.n_axles", "train.spacing"]),
+        ({"train": {"n_axles": 1000, "spacing": 0.3}}, ["train.n_axles", "train.spacing"]),
         ({"analysis": {"n_modes": 50, "confirm": True}}, ["analysis.n_modes"]),
     ],
 )
