@@ -1,19 +1,41 @@
-"""Figures of the engineering note, drawn with matplotlib (Agg) at printed size, as SVG text.
+"""Figures of the engineering note, drawn with matplotlib's object API at printed size, as SVG text.
 
-Output is deterministic: ``svg.hashsalt`` is fixed and the SVG carries no date, so the same
+Output is deterministic: ``svg.hashsalt`` is fixed and the SVG carries no metadata, so the same
 result gives byte-identical figures. Text stays text (``svg.fonttype = "none"``) in DejaVu Sans,
 the note's font, so figure labels are searchable in the PDF and the SVGs stay small.
+
+Speed: each figure is drawn once (margins are fixed in inches instead of a ``tight_layout`` pass,
+which lays out every text a second time) and lines carry no more vertices than the printed width
+resolves (path simplification to :data:`SIMPLIFY_PT`).
+
+Threads: figures are :class:`matplotlib.figure.Figure` objects with their own SVG canvas; pyplot
+and its global figure registry are never used. matplotlib still keeps process-wide state that a
+figure reads while it is built and drawn (``rcParams``, the mathtext parser and font caches), so
+the building and drawing of one figure holds :data:`_MPL_LOCK`: concurrent notes get the same
+figures as sequential ones. matplotlib is GIL-bound, so the lock costs no parallelism.
 """
 
 from __future__ import annotations
 
+import functools
 import io
-from collections.abc import Sequence
+import threading
+from collections.abc import Callable, Sequence
+from typing import Any
 
-__all__ = ["daf_spectrum_svg", "histories_svg", "range_sweep_svg", "train_position_svg"]
+__all__ = [
+    "daf_spectrum_svg",
+    "histories_svg",
+    "range_sweep_svg",
+    "train_position_svg",
+]
 
 FIG_WIDTH_IN = 6.3
 """Printed width of full-width figures [in] (A4, 20 mm side margins: 170 mm = 6.69 in)."""
+
+SIMPLIFY_PT = 0.2
+"""Tolerance of matplotlib's path simplification [pt]: a vertex closer than this to the line
+through its neighbours is dropped. 0.2 pt (0.07 mm) is a fifth of the thinnest data line."""
 
 _RC = {
     "svg.hashsalt": "bridge-check",
@@ -30,6 +52,8 @@ _RC = {
     "axes.linewidth": 0.6,
     "grid.linewidth": 0.4,
     "grid.alpha": 0.5,
+    "path.simplify": True,
+    "path.simplify_threshold": SIMPLIFY_PT,  # in px; the SVG canvas draws at 72 px/in = 1 px/pt
 }
 
 _LINE_STYLES = {
@@ -38,102 +62,151 @@ _LINE_STYLES = {
     "v_p": {"color": "#4d4d4d", "ls": ":"},
 }
 
+_MPL_LOCK = threading.RLock()
+"""Serialises the use of matplotlib's process-wide state (rcParams, mathtext, font caches)."""
 
-def _pyplot():
-    import matplotlib
+_SVG_METADATA = {"Date": None, "Creator": None, "Format": None, "Type": None}
 
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
 
-    return plt
+def _locked(fn: Callable[..., str]) -> Callable[..., str]:
+    """Run a figure function under :data:`_MPL_LOCK` with the note's rcParams."""
+
+    @functools.wraps(fn)
+    def wrapper(*args: Any, **kwargs: Any) -> str:
+        import matplotlib as mpl
+
+        with _MPL_LOCK, mpl.rc_context(_RC):
+            return fn(*args, **kwargs)
+
+    return wrapper
+
+
+def _figure(height_in: float, margins_in: tuple[float, float, float, float], **grid: Any):
+    """A figure FIG_WIDTH_IN x height_in with its own SVG canvas and fixed margins.
+
+    margins_in: (left, right, bottom, top) [in] from the figure edge to the axes.
+    """
+    from matplotlib.backends.backend_svg import FigureCanvasSVG
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(FIG_WIDTH_IN, height_in), dpi=72)
+    FigureCanvasSVG(fig)
+    left, right, bottom, top = margins_in
+    fig.subplots_adjust(
+        left=left / FIG_WIDTH_IN,
+        right=1.0 - right / FIG_WIDTH_IN,
+        bottom=bottom / height_in,
+        top=1.0 - top / height_in,
+        **grid,
+    )
+    return fig
 
 
 def _to_svg(fig) -> str:
     buf = io.StringIO()
-    fig.savefig(buf, format="svg", metadata={"Date": None}, bbox_inches=None)
-    _pyplot().close(fig)
+    fig.savefig(buf, format="svg", metadata=_SVG_METADATA, bbox_inches=None)
     return buf.getvalue()
 
 
+@_locked
 def train_position_svg(span: float, positions: Sequence[float], spacing: float) -> str:
     """Static train position that gives k: beam, supports and one arrow per axle on the span.
 
     span: l [m]; positions: axle positions x [m] measured from the left support; spacing: l_m [m].
     """
-    import matplotlib as mpl
-
-    plt = _pyplot()
-    with mpl.rc_context(_RC):
-        fig, ax = plt.subplots(figsize=(FIG_WIDTH_IN, 1.45))
-        ax.set_axis_off()
-        pad = 0.06 * span
-        ax.set_xlim(-pad, span + pad)
-        ax.set_ylim(-0.75, 1.35)
-        ax.plot([0.0, span], [0.0, 0.0], color="black", lw=2.2, solid_capstyle="butt")
-        tri = 0.018 * span
-        for x0 in (0.0, span):
-            ax.fill(
-                [x0, x0 - tri, x0 + tri],
-                [0.0, -0.28, -0.28],
-                facecolor="white",
-                edgecolor="black",
-                lw=0.8,
-                zorder=3,
-            )
-        ax.plot([span - 1.3 * tri, span + 1.3 * tri], [-0.36, -0.36], color="black", lw=0.8)
-        ax.plot([0.5 * span] * 2, [-0.12, 0.12], color="#777777", lw=0.6)
-        ax.text(0.5 * span, -0.45, "midspan", ha="center", va="top", fontsize=6.5, color="#555555")
-        for i, x in enumerate(positions):
-            ax.annotate(
-                "",
-                xy=(x, 0.06),
-                xytext=(x, 0.95),
-                arrowprops={
-                    "arrowstyle": "-|>",
-                    "lw": 1.0,
-                    "color": "#b2182b",
-                    "shrinkA": 0,
-                    "shrinkB": 0,
-                    "mutation_scale": 8,
-                },
-            )
-            ax.text(x, 1.02, f"M{i + 1}\n{x:.2f} m", ha="center", va="bottom", fontsize=6.5)
-        if len(positions) >= 2:
-            x_a, x_b = positions[0], positions[1]
-            lo, hi = min(x_a, x_b), max(x_a, x_b)
-            ax.annotate(
-                "",
-                xy=(lo, 0.55),
-                xytext=(hi, 0.55),
-                arrowprops={"arrowstyle": "<->", "lw": 0.6, "shrinkA": 0, "shrinkB": 0},
-            )
-            ax.text(
-                0.5 * (lo + hi),
-                0.6,
-                f"$l_m$ = {spacing:.2f} m",
-                ha="center",
-                va="bottom",
-                fontsize=6.5,
-            )
+    height = 1.45
+    fig = _figure(height, (0.01 * FIG_WIDTH_IN, 0.01 * FIG_WIDTH_IN, 0.01 * height, 0.01 * height))
+    ax = fig.add_subplot()
+    ax.set_axis_off()
+    pad = 0.06 * span
+    ax.set_xlim(-pad, span + pad)
+    ax.set_ylim(-0.75, 1.35)
+    ax.plot([0.0, span], [0.0, 0.0], color="black", lw=2.2, solid_capstyle="butt")
+    tri = 0.018 * span
+    for x0 in (0.0, span):
+        ax.fill(
+            [x0, x0 - tri, x0 + tri],
+            [0.0, -0.28, -0.28],
+            facecolor="white",
+            edgecolor="black",
+            lw=0.8,
+            zorder=3,
+        )
+    ax.plot([span - 1.3 * tri, span + 1.3 * tri], [-0.36, -0.36], color="black", lw=0.8)
+    ax.plot([0.5 * span] * 2, [-0.12, 0.12], color="#777777", lw=0.6)
+    ax.text(0.5 * span, -0.45, "midspan", ha="center", va="top", fontsize=6.5, color="#555555")
+    for i, x in enumerate(positions):
         ax.annotate(
             "",
-            xy=(0.0, -0.62),
-            xytext=(span, -0.62),
+            xy=(x, 0.06),
+            xytext=(x, 0.95),
+            arrowprops={
+                "arrowstyle": "-|>",
+                "lw": 1.0,
+                "color": "#b2182b",
+                "shrinkA": 0,
+                "shrinkB": 0,
+                "mutation_scale": 8,
+            },
+        )
+        ax.text(x, 1.02, f"M{i + 1}\n{x:.2f} m", ha="center", va="bottom", fontsize=6.5)
+    if len(positions) >= 2:
+        x_a, x_b = positions[0], positions[1]
+        lo, hi = min(x_a, x_b), max(x_a, x_b)
+        ax.annotate(
+            "",
+            xy=(lo, 0.55),
+            xytext=(hi, 0.55),
             arrowprops={"arrowstyle": "<->", "lw": 0.6, "shrinkA": 0, "shrinkB": 0},
         )
         ax.text(
-            0.5 * span,
-            -0.68,
-            f"$l$ = {span:.2f} m",
+            0.5 * (lo + hi),
+            0.6,
+            f"$l_m$ = {spacing:.2f} m",
             ha="center",
-            va="top",
+            va="bottom",
             fontsize=6.5,
-            bbox={"facecolor": "white", "edgecolor": "none", "pad": 0.5},
         )
-        fig.subplots_adjust(left=0.01, right=0.99, top=0.99, bottom=0.01)
-        return _to_svg(fig)
+    ax.annotate(
+        "",
+        xy=(0.0, -0.62),
+        xytext=(span, -0.62),
+        arrowprops={"arrowstyle": "<->", "lw": 0.6, "shrinkA": 0, "shrinkB": 0},
+    )
+    ax.text(
+        0.5 * span,
+        -0.68,
+        f"$l$ = {span:.2f} m",
+        ha="center",
+        va="top",
+        fontsize=6.5,
+        bbox={"facecolor": "white", "edgecolor": "none", "pad": 0.5},
+    )
+    return _to_svg(fig)
 
 
+def _km_h_axis(ax) -> None:
+    """A top axis in km/h over an axis in m/s."""
+    top = ax.secondary_xaxis("top", functions=(_ms_to_kmh, _kmh_to_ms))
+    top.set_xlabel("speed [km/h]")
+
+
+def _ms_to_kmh(v):
+    return v * 3.6
+
+
+def _kmh_to_ms(k):
+    return k / 3.6
+
+
+# Margins (left, right, bottom, top) [in] of the plots with axes: room for tick labels of up to
+# five characters and an axis label on the left, one tick-label row plus an axis label at the
+# bottom (and at the top for the km/h axis). Fixed margins draw each figure once.
+_MARGINS_TOP_AXIS = (0.48, 0.06, 0.36, 0.36)
+_MARGINS_PLAIN = (0.48, 0.06, 0.36, 0.06)
+
+
+@_locked
 def daf_spectrum_svg(
     speeds: Sequence[float],
     daf_force: Sequence[float],
@@ -148,48 +221,44 @@ def daf_spectrum_svg(
     speeds [m/s]; daf_force, daf_mass [-]; markers: vertical lines, keys ``v_p``, ``v_res``,
     ``v_true`` (values [m/s]; a missing key is not drawn). The top axis gives km/h.
     """
-    import matplotlib as mpl
-
-    plt = _pyplot()
     labels = {
         "v_p": r"$v_p$ (Eq. 23)",
         "v_res": r"$v_{res}$ (Eq. 26)",
         "v_true": r"$v_{true}$ (sweep)",
     }
-    with mpl.rc_context(_RC):
-        fig, ax = plt.subplots(figsize=(FIG_WIDTH_IN, 2.9))
-        ax.plot(speeds, daf_force, color="#999999", lw=1.0, label="moving forces")
-        ax.plot(speeds, daf_mass, color="black", lw=1.2, label="moving masses")
-        if daf_oscillator is not None:
-            ax.plot(
-                speeds,
-                daf_oscillator,
-                color="#1b7837",
-                lw=1.0,
-                ls="-.",
-                label="sprung axles (oscillators)",
+    fig = _figure(2.9, _MARGINS_TOP_AXIS)
+    ax = fig.add_subplot()
+    ax.plot(speeds, daf_force, color="#999999", lw=1.0, label="moving forces")
+    ax.plot(speeds, daf_mass, color="black", lw=1.2, label="moving masses")
+    if daf_oscillator is not None:
+        ax.plot(
+            speeds,
+            daf_oscillator,
+            color="#1b7837",
+            lw=1.0,
+            ls="-.",
+            label="sprung axles (oscillators)",
+        )
+    for key in ("v_p", "v_res", "v_true"):
+        if key in markers and markers[key] is not None:
+            st = _LINE_STYLES[key]
+            ax.axvline(
+                markers[key],
+                color=st["color"],
+                ls=st["ls"],
+                lw=0.9,
+                label=f"{labels[key]} = {markers[key]:.2f} m/s",
             )
-        for key in ("v_p", "v_res", "v_true"):
-            if key in markers and markers[key] is not None:
-                st = _LINE_STYLES[key]
-                ax.axvline(
-                    markers[key],
-                    color=st["color"],
-                    ls=st["ls"],
-                    lw=0.9,
-                    label=f"{labels[key]} = {markers[key]:.2f} m/s",
-                )
-        ax.set_xlabel("speed v [m/s]")
-        ax.set_ylabel("DAF = max $W_N$ [-]")
-        ax.set_xlim(min(speeds), max(speeds))
-        ax.grid(True)
-        ax.legend(loc="upper left", frameon=False)
-        top = ax.secondary_xaxis("top", functions=(lambda v: v * 3.6, lambda k: k / 3.6))
-        top.set_xlabel("speed [km/h]")
-        fig.tight_layout(pad=0.4)
-        return _to_svg(fig)
+    ax.set_xlabel("speed v [m/s]")
+    ax.set_ylabel("DAF = max $W_N$ [-]")
+    ax.set_xlim(min(speeds), max(speeds))
+    ax.grid(True)
+    ax.legend(loc="upper left", frameon=False)
+    _km_h_axis(ax)
+    return _to_svg(fig)
 
 
+@_locked
 def histories_svg(
     histories: Sequence[tuple[str, float, Sequence[float], Sequence[float]]],
     period_1: float | None = None,
@@ -199,31 +268,28 @@ def histories_svg(
     histories: (label, speed [m/s], t [s], W_N [-]) tuples; period_1: T_1 = 2 pi / omega_1 [s];
     when given, the time axis is t / T_1 as in the paper.
     """
-    import matplotlib as mpl
-
-    plt = _pyplot()
     styles = [_LINE_STYLES["v_true"], _LINE_STYLES["v_res"], _LINE_STYLES["v_p"]]
-    with mpl.rc_context(_RC):
-        fig, ax = plt.subplots(figsize=(FIG_WIDTH_IN, 2.7))
-        for i, (label, speed, t, w) in enumerate(histories):
-            st = styles[i % len(styles)]
-            tt = [x / period_1 for x in t] if period_1 else list(t)
-            ax.plot(
-                tt,
-                w,
-                color=st["color"],
-                ls=st["ls"],
-                lw=0.9,
-                label=f"{label}: v = {speed:.2f} m/s ({speed * 3.6:.1f} km/h)",
-            )
-        ax.set_xlabel("$t/T_1$ [-]" if period_1 else "t [s]")
-        ax.set_ylabel("$W_N = W(l/2,t)/W_{stat}$ [-]")
-        ax.grid(True)
-        ax.legend(loc="upper left", frameon=False)
-        fig.tight_layout(pad=0.4)
-        return _to_svg(fig)
+    fig = _figure(2.7, _MARGINS_PLAIN)
+    ax = fig.add_subplot()
+    for i, (label, speed, t, w) in enumerate(histories):
+        st = styles[i % len(styles)]
+        tt = [x / period_1 for x in t] if period_1 else list(t)
+        ax.plot(
+            tt,
+            w,
+            color=st["color"],
+            ls=st["ls"],
+            lw=0.9,
+            label=f"{label}: v = {speed:.2f} m/s ({speed * 3.6:.1f} km/h)",
+        )
+    ax.set_xlabel("$t/T_1$ [-]" if period_1 else "t [s]")
+    ax.set_ylabel("$W_N = W(l/2,t)/W_{stat}$ [-]")
+    ax.grid(True)
+    ax.legend(loc="upper left", frameon=False)
+    return _to_svg(fig)
 
 
+@_locked
 def range_sweep_svg(
     speeds: Sequence[float],
     daf: Sequence[float],
@@ -237,31 +303,26 @@ def range_sweep_svg(
     speeds [m/s]; daf [-]; acc_max [m/s^2]; acc_limit [m/s^2] (horizontal line, None: none);
     speed_range (v_min, v_max) [m/s] shaded as the checked range; peaks: DAF peak speeds [m/s].
     """
-    import matplotlib as mpl
-
-    plt = _pyplot()
-    with mpl.rc_context(_RC):
-        fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(FIG_WIDTH_IN, 3.9), sharex=True)
-        ax1.plot(speeds, daf, color="black", lw=1.1, label="moving masses")
-        ax2.plot(speeds, acc_max, color="black", lw=1.1, label="max |a| at midspan")
-        if acc_limit is not None:
-            ax2.axhline(
-                acc_limit, color="#b42318", ls="--", lw=0.9, label=f"limit {acc_limit:.2f} m/s²"
-            )
-        for v in peaks:
-            for ax in (ax1, ax2):
-                ax.axvline(v, color="#2166ac", ls=":", lw=0.8)
-        if speed_range is not None:
-            for ax in (ax1, ax2):
-                ax.axvspan(speed_range[0], speed_range[1], color="#dddddd", alpha=0.35, lw=0)
-        ax1.set_ylabel("DAF [-]")
-        ax2.set_ylabel("deck acceleration [m/s²]")
-        ax2.set_xlabel("speed v [m/s]")
-        ax2.set_xlim(min(speeds), max(speeds))
+    fig = _figure(3.9, _MARGINS_TOP_AXIS, hspace=0.08)
+    ax1, ax2 = fig.subplots(2, 1, sharex=True)
+    ax1.plot(speeds, daf, color="black", lw=1.1, label="moving masses")
+    ax2.plot(speeds, acc_max, color="black", lw=1.1, label="max |a| at midspan")
+    if acc_limit is not None:
+        ax2.axhline(
+            acc_limit, color="#b42318", ls="--", lw=0.9, label=f"limit {acc_limit:.2f} m/s²"
+        )
+    for v in peaks:
         for ax in (ax1, ax2):
-            ax.grid(True)
-            ax.legend(loc="upper left", frameon=False)
-        top = ax1.secondary_xaxis("top", functions=(lambda v: v * 3.6, lambda k: k / 3.6))
-        top.set_xlabel("speed [km/h]")
-        fig.tight_layout(pad=0.4)
-        return _to_svg(fig)
+            ax.axvline(v, color="#2166ac", ls=":", lw=0.8)
+    if speed_range is not None:
+        for ax in (ax1, ax2):
+            ax.axvspan(speed_range[0], speed_range[1], color="#dddddd", alpha=0.35, lw=0)
+    ax1.set_ylabel("DAF [-]")
+    ax2.set_ylabel("deck acceleration [m/s²]")
+    ax2.set_xlabel("speed v [m/s]")
+    ax2.set_xlim(min(speeds), max(speeds))
+    for ax in (ax1, ax2):
+        ax.grid(True)
+        ax.legend(loc="upper left", frameon=False)
+    _km_h_axis(ax1)
+    return _to_svg(fig)
