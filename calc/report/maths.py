@@ -4,23 +4,44 @@ A formula that ziamath cannot typeset raises :class:`FormulaError`: the note nev
 printing raw LaTeX in place of a formula. latex2mathml passes unknown commands through as text
 (``\\foo`` becomes the identifier "\\foo"), so the MathML is inspected for a leftover backslash
 and for ``merror`` before the SVG is drawn.
+
+Speed: a formula is typeset once per process (:func:`typeset` keeps the last results; a
+:class:`Typeset` is immutable, so sharing it is safe) and its glyph outlines are written with as
+few numbers as WeasyPrint has to read (:func:`compact_path`: no zero-length segments, ``T``
+where a quadratic's control point is the reflection of the previous one, as TrueType outlines
+have it between implied on-curve points).
+
+Threads: ziamath keeps process-wide settings and caches (``ziamath.config``, loaded fonts), so
+typesetting holds :data:`_ZIAMATH_LOCK`. It is pure Python, so the lock costs no parallelism.
 """
 
 from __future__ import annotations
 
 import base64
+import functools
 import re
+import threading
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 
 from calc.report.errors import FormulaError
 
-__all__ = ["FormulaError", "Typeset", "svg_data_uri", "typeset"]
+__all__ = ["FormulaError", "Typeset", "compact_path", "svg_data_uri", "typeset"]
 
 FORMULA_SIZE_PX = 14.0
 """Base font size of typeset formulas, CSS px (1 px = 0.75 pt): matches 10.5 pt body text."""
 
 _MATHML_NS = "{http://www.w3.org/1998/Math/MathML}"
+
+_ZIAMATH_LOCK = threading.Lock()
+"""Serialises the use of ziamath's process-wide configuration and font caches."""
+
+CACHE_SIZE = 512
+"""Typeset formulas kept per process (a note has about 20)."""
+
+PATH_TOLERANCE_PX = 0.002
+"""Largest move of a control point [CSS px] when a ``Q`` is written as ``T`` (ziamath writes
+coordinates to 0.001 px)."""
 
 
 @dataclass(frozen=True)
@@ -32,7 +53,7 @@ class Typeset:
     width_px: float
     height_px: float
 
-    @property
+    @functools.cached_property
     def data_uri(self) -> str:
         """The SVG as a ``data:image/svg+xml;base64,...`` URI."""
         return svg_data_uri(self.svg)
@@ -64,32 +85,98 @@ def _check_mathml(latex: str, mathml: str) -> None:
 
 
 _SIZE_RE = re.compile(r'^<svg[^>]*\bwidth="([0-9.]+)"[^>]*\bheight="([0-9.]+)"')
+_PATH_TOKEN = re.compile(r"[A-Za-z]|[-+]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?")
+_D_ATTR = re.compile(r' d="([^"]*)"')
+_ARITY = {"M": 2, "L": 2, "Q": 4, "Z": 0}
+
+
+def compact_path(d: str, tol: float = PATH_TOLERANCE_PX) -> str:
+    """The SVG path ``d`` with fewer numbers and the same outline (within ``tol`` [px]).
+
+    Understands the absolute ``M``, ``L``, ``Q`` and ``Z`` commands ziamath writes, each with its
+    own letter; any other command leaves ``d`` unchanged. A line to the current point is dropped
+    and ``Q c, p`` becomes ``T p`` when ``c`` is within ``tol`` of the reflection of the previous
+    control point about the current point (the control point ``T`` implies, SVG 1.1 section
+    8.3.7). The check uses the implied point, so the error never accumulates along a contour.
+    Numbers are copied as written.
+    """
+    toks = _PATH_TOKEN.findall(d)
+    out: list[str] = []
+    i, n = 0, len(toks)
+    cur = start = (0.0, 0.0)
+    ctrl: tuple[float, float] | None = None  # control point of the previous Q/T, as drawn
+    while i < n:
+        cmd = toks[i]
+        k = _ARITY.get(cmd)
+        if k is None:
+            return d
+        args = toks[i + 1 : i + 1 + k]
+        if len(args) != k or any(a.isalpha() for a in args):
+            return d
+        i += 1 + k
+        if cmd == "M":
+            cur = start = (float(args[0]), float(args[1]))
+            ctrl = None
+            out.append(f"M{args[0]} {args[1]}")
+        elif cmd == "L":
+            pt = (float(args[0]), float(args[1]))
+            if pt != cur:
+                out.append(f"L{args[0]} {args[1]}")
+            cur, ctrl = pt, None
+        elif cmd == "Q":
+            c = (float(args[0]), float(args[1]))
+            end = (float(args[2]), float(args[3]))
+            if ctrl is not None:
+                refl = (2.0 * cur[0] - ctrl[0], 2.0 * cur[1] - ctrl[1])
+                if abs(refl[0] - c[0]) <= tol and abs(refl[1] - c[1]) <= tol:
+                    out.append(f"T{args[2]} {args[3]}")
+                    cur, ctrl = end, refl
+                    continue
+            out.append(f"Q{args[0]} {args[1]} {args[2]} {args[3]}")
+            cur, ctrl = end, c
+        else:  # Z
+            out.append("Z")
+            cur, ctrl = start, None
+    return "".join(out)
+
+
+def _compact_svg(svg: str) -> str:
+    return _D_ATTR.sub(lambda m: f' d="{compact_path(m.group(1))}"', svg)
 
 
 def typeset(latex: str, *, size: float = FORMULA_SIZE_PX, inline: bool = False) -> Typeset:
-    """Typeset ``latex`` to SVG; raise :class:`FormulaError` if it cannot be rendered."""
+    """Typeset ``latex`` to SVG; raise :class:`FormulaError` if it cannot be rendered.
+
+    Results are cached per process (:data:`CACHE_SIZE`); errors are not cached.
+    """
+    if not isinstance(latex, str) or not latex.strip():
+        raise FormulaError(f"empty formula {latex!r}")
+    return _typeset(latex, float(size), bool(inline))
+
+
+@functools.lru_cache(maxsize=CACHE_SIZE)
+def _typeset(latex: str, size: float, inline: bool) -> Typeset:
     import ziamath
     from ziamath.tex import tex2mml
 
-    if not isinstance(latex, str) or not latex.strip():
-        raise FormulaError(f"empty formula {latex!r}")
-    try:
-        mathml = tex2mml(latex, inline=inline)
-    except Exception as exc:  # latex2mathml raises several unrelated exception types
-        raise FormulaError(f"LaTeX {latex!r} cannot be parsed: {exc!r}") from exc
-    _check_mathml(latex, mathml)
-    saved = ziamath.config.svg2
-    ziamath.config.svg2 = False  # plain paths, no <symbol>/<use>: faster in WeasyPrint
-    try:
-        svg = ziamath.Math(mathml, size=size).svg()
-    except Exception as exc:
-        raise FormulaError(f"LaTeX {latex!r} cannot be typeset: {exc!r}") from exc
-    finally:
-        ziamath.config.svg2 = saved
+    with _ZIAMATH_LOCK:
+        try:
+            mathml = tex2mml(latex, inline=inline)
+        except Exception as exc:  # latex2mathml raises several unrelated exception types
+            raise FormulaError(f"LaTeX {latex!r} cannot be parsed: {exc!r}") from exc
+        _check_mathml(latex, mathml)
+        saved = ziamath.config.svg2
+        ziamath.config.svg2 = False  # plain paths, no <symbol>/<use>: faster in WeasyPrint
+        try:
+            svg = ziamath.Math(mathml, size=size).svg()
+        except Exception as exc:
+            raise FormulaError(f"LaTeX {latex!r} cannot be typeset: {exc!r}") from exc
+        finally:
+            ziamath.config.svg2 = saved
     m = _SIZE_RE.match(svg)
     if m is None:
         raise FormulaError(f"LaTeX {latex!r} gave an SVG without a size")
     width, height = float(m.group(1)), float(m.group(2))
     if not (width > 0 and height > 0):
         raise FormulaError(f"LaTeX {latex!r} gave an empty SVG")
-    return Typeset(latex=latex, svg=svg, width_px=width, height_px=height)
+    return Typeset(latex=latex, svg=_compact_svg(svg), width_px=width, height_px=height)

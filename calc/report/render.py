@@ -5,6 +5,10 @@ put it into CSS or into an attribute that loads anything. WeasyPrint gets :class
 which serves ``data:`` URIs only and refuses every other scheme (file, http, https, ftp, ...), with
 ``fail_on_errors`` so that a refused fetch stops the rendering instead of printing a note with a
 missing resource.
+
+Threads: :func:`write_note` may run in several threads at once. Each call builds its own
+WeasyPrint document; the figures and formulas it draws serialise matplotlib's and ziamath's
+process-wide state themselves (:mod:`calc.report.plots`, :mod:`calc.report.maths`).
 """
 
 from __future__ import annotations
@@ -46,12 +50,19 @@ def templates_dir() -> Path:
 
 
 def _environment():
+    """The Jinja2 environment of the templates directory (built and compiled once per process;
+    Jinja2 environments are safe to render from several threads)."""
+    return _environment_for(str(templates_dir()))
+
+
+@functools.lru_cache(maxsize=4)
+def _environment_for(directory: str):
     import jinja2
 
     from calc.report import formatting as fm
 
     env = jinja2.Environment(
-        loader=jinja2.FileSystemLoader(str(templates_dir())),
+        loader=jinja2.FileSystemLoader(directory),
         autoescape=True,
         undefined=jinja2.StrictUndefined,
         trim_blocks=True,
