@@ -1,83 +1,168 @@
-"""Benchmark: CLI cold start to PDF note for the default example (target <= 5 s wall time).
+"""Benchmark: CLI cold start to PDF note for the default example, this tree against a base commit.
 
-Runs ``python -m calc.cli examples/default.yaml -o <tmp>/note.pdf`` in a fresh interpreter a few
-times and prints the wall times; then, in-process, splits one note into its stages (check,
-HTML with formulas and figures, PDF) so a regression can be located.
+Both trees run side by side in one invocation: the base ref is exported with ``git archive``
+into a temporary directory, and every repetition runs the base and then this tree, each in a
+fresh interpreter with PYTHONPATH pointing at its tree. Reported are the median wall times and
+their ratio, for
 
-Usage: python benchmarks/bench_report.py [--runs N] [--no-confirm]
+* the CLI (``python -m calc.cli examples/default.yaml -o note.pdf``; target <= 5 s), and
+* the stages of one note in a fresh interpreter: check_bridge, render_html (imports of
+  matplotlib and ziamath, formulas, figures), render_pdf (import of WeasyPrint, layout, drawing).
+
+"Cold" means a new interpreter: imports and first-use costs are included, but numba's on-disk
+cache is warm (one untimed run per tree first compiles the kernels into its ``__pycache__``).
+The machine may be shared: the spread (min-max) of the runs is printed with each median, and
+base and new alternate so that a load change hits both.
+
+Usage: python benchmarks/bench_report.py [--base REF] [--runs N] [--no-confirm] [--new-only]
+
+REF defaults to the merge-base of HEAD with ``main`` (or HEAD~1 when that is HEAD itself).
 """
 
 from __future__ import annotations
 
 import argparse
+import io
+import json
 import os
 import statistics
 import subprocess
 import sys
+import tarfile
 import tempfile
 import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-EXAMPLE = ROOT / "examples" / "default.yaml"
+EXAMPLE_REL = Path("examples") / "default.yaml"
 TARGET_S = 5.0
 
+_STAGES = r"""
+import json, sys, time
+t0 = time.perf_counter()
+from calc import check_bridge
+res = check_bridge(sys.argv[1], confirm=False if sys.argv[2] == "1" else None)
+t1 = time.perf_counter()
+from calc.report import render_html, render_pdf
+html = render_html(res)
+t2 = time.perf_counter()
+pdf = render_pdf(html)
+t3 = time.perf_counter()
+assert pdf.startswith(b"%PDF-")
+print(json.dumps({"check_bridge": t1 - t0, "render_html": t2 - t1, "render_pdf": t3 - t2,
+                  "note": t3 - t1, "pdf_MB": len(pdf) / 1e6}))
+"""
 
-def cold_cli(out_dir: Path, no_confirm: bool) -> float:
+
+def _git(*args: str) -> str:
+    out = subprocess.run(["git", "-C", str(ROOT), *args], check=True, capture_output=True)
+    return out.stdout.decode().strip()
+
+
+def default_base() -> str:
+    """The merge-base of HEAD with main, or HEAD~1 when HEAD is on main."""
+    head = _git("rev-parse", "HEAD")
+    try:
+        base = _git("merge-base", "HEAD", "main")
+    except subprocess.CalledProcessError:
+        base = head
+    return _git("rev-parse", "HEAD~1") if base == head else base
+
+
+def export(ref: str, dest: Path) -> Path:
+    """The tree of ``ref`` extracted into ``dest`` (no .git)."""
+    data = subprocess.run(
+        ["git", "-C", str(ROOT), "archive", "--format=tar", ref], check=True, capture_output=True
+    ).stdout
+    with tarfile.open(fileobj=io.BytesIO(data)) as tar:
+        tar.extractall(dest, filter="data")
+    return dest
+
+
+def _env(tree: Path) -> dict[str, str]:
+    return {**os.environ, "PYTHONPATH": str(tree), "SOURCE_DATE_EPOCH": "1700000000"}
+
+
+def cold_cli(tree: Path, out_dir: Path, no_confirm: bool) -> float:
+    """Wall time [s] of one CLI run from ``tree`` in a fresh interpreter."""
     pdf = out_dir / "note.pdf"
-    cmd = [sys.executable, "-m", "calc.cli", str(EXAMPLE), "-o", str(pdf)]
+    if pdf.exists():
+        pdf.unlink()
+    cmd = [sys.executable, "-m", "calc.cli", str(tree / EXAMPLE_REL), "-o", str(pdf)]
     if no_confirm:
         cmd.append("--no-confirm")
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
     t0 = time.perf_counter()
     subprocess.run(
-        cmd, check=True, cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+        cmd, check=True, cwd=tree, env=_env(tree), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE
     )
     dt = time.perf_counter() - t0
     if not pdf.read_bytes().startswith(b"%PDF-"):
-        raise SystemExit("the CLI wrote no PDF")
+        raise SystemExit(f"the CLI of {tree} wrote no PDF")
     return dt
 
 
-def stages(no_confirm: bool) -> dict[str, float]:
-    sys.path.insert(0, str(ROOT))
-    out: dict[str, float] = {}
-    t0 = time.perf_counter()
-    from calc import check_bridge
+def cold_stages(tree: Path, no_confirm: bool) -> dict[str, float]:
+    """Stage times [s] of one note from ``tree`` in a fresh interpreter."""
+    cmd = [sys.executable, "-c", _STAGES, str(tree / EXAMPLE_REL), "1" if no_confirm else "0"]
+    out = subprocess.run(cmd, check=True, cwd=tree, env=_env(tree), capture_output=True)
+    return json.loads(out.stdout.decode().strip().splitlines()[-1])
 
-    res = check_bridge(EXAMPLE, confirm=False if no_confirm else None)
-    out["check_bridge"] = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    from calc.report import render_html, render_pdf
 
-    out["import calc.report"] = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    html = render_html(res)
-    out["render_html (formulas, figures)"] = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    pdf = render_pdf(html)
-    out["render_pdf (WeasyPrint)"] = time.perf_counter() - t0
-    out["pdf size [MB]"] = len(pdf) / 1e6
-    return out
+def _fmt(xs: list[float]) -> str:
+    return f"{statistics.median(xs):6.2f} s ({min(xs):.2f}-{max(xs):.2f})"
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--runs", type=int, default=3)
+    ap.add_argument("--base", default=None, help="git ref to compare with (default: see above)")
+    ap.add_argument("--runs", type=int, default=3, help="repetitions per tree (median reported)")
     ap.add_argument("--no-confirm", action="store_true", help="closed form only (no sweep)")
+    ap.add_argument("--new-only", action="store_true", help="time this tree only")
     args = ap.parse_args()
-    with tempfile.TemporaryDirectory() as tmp:
-        times = [cold_cli(Path(tmp), args.no_confirm) for _ in range(args.runs)]
-    best, med = min(times), statistics.median(times)
+
+    trees: dict[str, Path] = {}
+    with tempfile.TemporaryDirectory(prefix="bench-report-") as tmp:
+        tmp_path = Path(tmp)
+        if not args.new_only:
+            ref = args.base or default_base()
+            label = f"base {_git('rev-parse', '--short', ref)}"
+            trees[label] = export(ref, tmp_path / "base")
+        trees[f"new  {_git('rev-parse', '--short', 'HEAD')}+tree"] = ROOT
+        out_dir = tmp_path / "out"
+        out_dir.mkdir()
+        for tree in trees.values():  # untimed: fills numba's cache and the OS file cache
+            cold_cli(tree, out_dir, args.no_confirm)
+        cli: dict[str, list[float]] = {k: [] for k in trees}
+        stages: dict[str, list[dict[str, float]]] = {k: [] for k in trees}
+        for _ in range(args.runs):
+            for name, tree in trees.items():
+                cli[name].append(cold_cli(tree, out_dir, args.no_confirm))
+                stages[name].append(cold_stages(tree, args.no_confirm))
+
+    what = f"{EXAMPLE_REL.name}{', --no-confirm' if args.no_confirm else ''}"
     print(
-        f"CLI cold start to PDF ({EXAMPLE.name}{', --no-confirm' if args.no_confirm else ''}):"
-        f" best {best:.2f} s, median {med:.2f} s over {args.runs} runs"
-        f" (target <= {TARGET_S:.0f} s: {'met' if best <= TARGET_S else 'NOT met'})"
+        f"cold runs (fresh interpreter, numba cache warm), {what}, median (min-max) of {args.runs}:"
     )
-    print("in-process stages (one warm-ish run):")
-    for name, v in stages(args.no_confirm).items():
-        unit = "" if "size" in name else " s"
-        print(f"  {name:<34} {v:6.2f}{unit}")
+    keys = ["check_bridge", "render_html", "render_pdf", "note"]
+    print(f"  {'tree':<20} {'CLI to PDF':>22}" + "".join(f" {k:>22}" for k in keys))
+    for name in trees:
+        cols = [_fmt([s[k] for s in stages[name]]) for k in keys]
+        print(f"  {name:<20} {_fmt(cli[name]):>22}" + "".join(f" {c:>22}" for c in cols))
+    names = list(trees)
+    if len(names) == 2:
+        b, n = names
+        med = statistics.median
+        r_cli = med(cli[b]) / med(cli[n])
+        r_note = med([s["note"] for s in stages[b]]) / med([s["note"] for s in stages[n]])
+        print(
+            f"  speed-up base/new: CLI {r_cli:.2f}x, note (render_html + render_pdf) {r_note:.2f}x"
+        )
+    new = names[-1]
+    best = min(cli[new])
+    print(
+        f"  new CLI best {best:.2f} s (target <= {TARGET_S:.0f} s: "
+        f"{'met' if best <= TARGET_S else 'NOT met'}); PDF {stages[new][-1]['pdf_MB']:.2f} MB"
+    )
     return 0
 
 
