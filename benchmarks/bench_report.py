@@ -11,8 +11,9 @@ their ratio, for
 
 "Cold" means a new interpreter: imports and first-use costs are included, but numba's on-disk
 cache is warm (one untimed run per tree first compiles the kernels into its ``__pycache__``).
-The machine may be shared: the spread (min-max) of the runs is printed with each median, and
-base and new alternate so that a load change hits both.
+The machine may be shared: the spread [min-max] of the runs is printed with each median, base
+and new alternate so that a load change hits both, and CPU times (user + system of the child
+process; less sensitive to other load than wall time) are printed beside the wall times.
 
 Usage: python benchmarks/bench_report.py [--base REF] [--runs N] [--no-confirm] [--new-only]
 
@@ -25,6 +26,7 @@ import argparse
 import io
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -39,15 +41,16 @@ TARGET_S = 5.0
 
 _STAGES = r"""
 import json, sys, time
-t0 = time.perf_counter()
+clock = time.process_time if sys.argv[3] == "cpu" else time.perf_counter
+t0 = clock()
 from calc import check_bridge
 res = check_bridge(sys.argv[1], confirm=False if sys.argv[2] == "1" else None)
-t1 = time.perf_counter()
+t1 = clock()
 from calc.report import render_html, render_pdf
 html = render_html(res)
-t2 = time.perf_counter()
+t2 = clock()
 pdf = render_pdf(html)
-t3 = time.perf_counter()
+t3 = clock()
 assert pdf.startswith(b"%PDF-")
 print(json.dumps({"check_bridge": t1 - t0, "render_html": t2 - t1, "render_pdf": t3 - t2,
                   "note": t3 - t1, "pdf_MB": len(pdf) / 1e6}))
@@ -83,33 +86,39 @@ def _env(tree: Path) -> dict[str, str]:
     return {**os.environ, "PYTHONPATH": str(tree), "SOURCE_DATE_EPOCH": "1700000000"}
 
 
-def cold_cli(tree: Path, out_dir: Path, no_confirm: bool) -> float:
-    """Wall time [s] of one CLI run from ``tree`` in a fresh interpreter."""
+def _child_cpu() -> float:
+    ru = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return ru.ru_utime + ru.ru_stime
+
+
+def cold_cli(tree: Path, out_dir: Path, no_confirm: bool) -> tuple[float, float]:
+    """Wall and CPU time [s] of one CLI run from ``tree`` in a fresh interpreter."""
     pdf = out_dir / "note.pdf"
     if pdf.exists():
         pdf.unlink()
     cmd = [sys.executable, "-m", "calc.cli", str(tree / EXAMPLE_REL), "-o", str(pdf)]
     if no_confirm:
         cmd.append("--no-confirm")
-    t0 = time.perf_counter()
+    c0, t0 = _child_cpu(), time.perf_counter()
     subprocess.run(
         cmd, check=True, cwd=tree, env=_env(tree), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE
     )
-    dt = time.perf_counter() - t0
+    dt, dc = time.perf_counter() - t0, _child_cpu() - c0
     if not pdf.read_bytes().startswith(b"%PDF-"):
         raise SystemExit(f"the CLI of {tree} wrote no PDF")
-    return dt
+    return dt, dc
 
 
-def cold_stages(tree: Path, no_confirm: bool) -> dict[str, float]:
-    """Stage times [s] of one note from ``tree`` in a fresh interpreter."""
+def cold_stages(tree: Path, no_confirm: bool, clock: str) -> dict[str, float]:
+    """Stage times [s] (clock "wall" or "cpu") of one note from ``tree`` in a fresh interpreter."""
     cmd = [sys.executable, "-c", _STAGES, str(tree / EXAMPLE_REL), "1" if no_confirm else "0"]
+    cmd.append(clock)
     out = subprocess.run(cmd, check=True, cwd=tree, env=_env(tree), capture_output=True)
     return json.loads(out.stdout.decode().strip().splitlines()[-1])
 
 
 def _fmt(xs: list[float]) -> str:
-    return f"{statistics.median(xs):6.2f} s ({min(xs):.2f}-{max(xs):.2f})"
+    return f"{statistics.median(xs):5.2f} [{min(xs):.2f}-{max(xs):.2f}]"
 
 
 def main() -> int:
@@ -132,36 +141,47 @@ def main() -> int:
         out_dir.mkdir()
         for tree in trees.values():  # untimed: fills numba's cache and the OS file cache
             cold_cli(tree, out_dir, args.no_confirm)
-        cli: dict[str, list[float]] = {k: [] for k in trees}
-        stages: dict[str, list[dict[str, float]]] = {k: [] for k in trees}
+        cli: dict[str, list[tuple[float, float]]] = {k: [] for k in trees}
+        stages: dict[str, dict[str, list[dict[str, float]]]] = {
+            k: {"wall": [], "cpu": []} for k in trees
+        }
         for _ in range(args.runs):
             for name, tree in trees.items():
                 cli[name].append(cold_cli(tree, out_dir, args.no_confirm))
-                stages[name].append(cold_stages(tree, args.no_confirm))
+                for clock in ("wall", "cpu"):
+                    stages[name][clock].append(cold_stages(tree, args.no_confirm, clock))
 
     what = f"{EXAMPLE_REL.name}{', --no-confirm' if args.no_confirm else ''}"
     print(
-        f"cold runs (fresh interpreter, numba cache warm), {what}, median (min-max) of {args.runs}:"
+        f"cold runs (fresh interpreter each, numba cache warm), {what};"
+        f" median [min-max] of {args.runs} runs per tree, seconds"
     )
     keys = ["check_bridge", "render_html", "render_pdf", "note"]
-    print(f"  {'tree':<20} {'CLI to PDF':>22}" + "".join(f" {k:>22}" for k in keys))
-    for name in trees:
-        cols = [_fmt([s[k] for s in stages[name]]) for k in keys]
-        print(f"  {name:<20} {_fmt(cli[name]):>22}" + "".join(f" {c:>22}" for c in cols))
-    names = list(trees)
-    if len(names) == 2:
-        b, n = names
-        med = statistics.median
-        r_cli = med(cli[b]) / med(cli[n])
-        r_note = med([s["note"] for s in stages[b]]) / med([s["note"] for s in stages[n]])
-        print(
-            f"  speed-up base/new: CLI {r_cli:.2f}x, note (render_html + render_pdf) {r_note:.2f}x"
-        )
-    new = names[-1]
-    best = min(cli[new])
+    med = statistics.median
+    for clock in ("wall", "cpu"):
+        print(f"{clock} time:")
+        print(f"  {'tree':<20} {'CLI to PDF':>17}" + "".join(f" {k:>17}" for k in keys))
+        for name in trees:
+            runs = stages[name][clock]
+            cli_x = [c[0 if clock == "wall" else 1] for c in cli[name]]
+            cols = [_fmt([r[k] for r in runs]) for k in keys]
+            print(f"  {name:<20} {_fmt(cli_x):>17}" + "".join(f" {c:>17}" for c in cols))
+        names = list(trees)
+        if len(names) == 2:
+            b, n = names
+            i = 0 if clock == "wall" else 1
+            r_cli = med([c[i] for c in cli[b]]) / med([c[i] for c in cli[n]])
+            r_note = med([r["note"] for r in stages[b][clock]]) / med(
+                [r["note"] for r in stages[n][clock]]
+            )
+            print(
+                f"  speed-up base/new: CLI {r_cli:.2f}x, note (render_html + render_pdf) {r_note:.2f}x"
+            )
+    new = list(trees)[-1]
+    best = min(c[0] for c in cli[new])
     print(
-        f"  new CLI best {best:.2f} s (target <= {TARGET_S:.0f} s: "
-        f"{'met' if best <= TARGET_S else 'NOT met'}); PDF {stages[new][-1]['pdf_MB']:.2f} MB"
+        f"new CLI best wall {best:.2f} s (target <= {TARGET_S:.0f} s: "
+        f"{'met' if best <= TARGET_S else 'NOT met'}); PDF {stages[new]['wall'][-1]['pdf_MB']:.2f} MB"
     )
     return 0
 
