@@ -184,3 +184,50 @@ def test_figure_labels_are_text_and_anchored_inside_the_figure():
     assert xs and ys
     assert all(0.0 <= x <= w for x in xs) and all(0.0 <= y <= h for y in ys)
     assert "speed [km/h]" in svg and "speed v [m/s]" in svg
+
+
+_FORMULAS = [
+    r"\omega_1 = \left(\frac{n\pi}{l}\right)^2\sqrt{\frac{EI}{\rho A}} = 24.97\,\mathrm{rad}/\mathrm{s}",
+    r"c_{1} = \left|\cos\left(\frac{\pi j\, l}{l_m}\right)\right| = 0.9535",
+    r"k = \#\{x_i \in (0,l)\}\ \text{at}\ \max_{s} \sum_i \delta_{mid}(x_i) = 2",
+    r"\bar{\alpha} = \left(1 + \beta\,\frac{l}{l_m}\right)^{-1/2} = -0.9659",
+    r"x",
+    r"a \\ b = c",
+]
+
+
+@pytest.mark.parametrize("inline", [False, True])
+@pytest.mark.parametrize("latex", _FORMULAS)
+def test_unwrapping_the_top_row_gives_the_same_svg(latex, inline):
+    """ziamath draws the formula without latex2mathml's outer row exactly as with it."""
+    import ziamath
+    from ziamath.tex import tex2mml
+
+    mathml = tex2mml(latex, inline=inline)
+    unwrapped = maths.unwrap_top_row(mathml)
+    if "\\\\" in latex:
+        assert unwrapped == mathml  # line breaks: left alone
+    else:
+        assert unwrapped != mathml and unwrapped.count("<mrow>") == mathml.count("<mrow>") - 1
+    with maths._ZIAMATH_LOCK:
+        saved = ziamath.config.svg2
+        ziamath.config.svg2 = False
+        try:
+            a = ziamath.Math(mathml, size=maths.FORMULA_SIZE_PX).svg()
+            b = ziamath.Math(unwrapped, size=maths.FORMULA_SIZE_PX).svg()
+        finally:
+            ziamath.config.svg2 = saved
+    assert a == b
+
+
+@pytest.mark.parametrize(
+    "mathml",
+    [
+        "<math><mi>x</mi></math>",
+        "<math><mrow><mi>x</mi></mrow><mi>y</mi></math>",
+        '<math><mrow mathcolor="red"><mi>x</mi></mrow></math>',
+        "<math><mrow><mi>x</mi></mrow>",
+    ],
+)
+def test_unwrap_top_row_leaves_other_mathml_alone(mathml):
+    assert maths.unwrap_top_row(mathml) == mathml

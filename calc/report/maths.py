@@ -5,7 +5,9 @@ printing raw LaTeX in place of a formula. latex2mathml passes unknown commands t
 (``\\foo`` becomes the identifier "\\foo"), so the MathML is inspected for a leftover backslash
 and for ``merror`` before the SVG is drawn.
 
-Speed: a formula is typeset once per process (:func:`typeset` keeps the last results; a
+Speed: the row latex2mathml wraps around a whole formula is dropped before ziamath sees it
+(:func:`unwrap_top_row`; ziamath lays every row out twice, so the redundant outer row doubled the
+work for the same SVG), a formula is typeset once per process (:func:`typeset` keeps the last results; a
 :class:`Typeset` is immutable, so sharing it is safe) and its glyph outlines are written with as
 few numbers as WeasyPrint has to read (:func:`compact_path`: no zero-length segments, ``T``
 where a quadratic's control point is the reflection of the previous one, as TrueType outlines
@@ -26,7 +28,14 @@ from dataclasses import dataclass
 
 from calc.report.errors import FormulaError
 
-__all__ = ["FormulaError", "Typeset", "compact_path", "svg_data_uri", "typeset"]
+__all__ = [
+    "FormulaError",
+    "Typeset",
+    "compact_path",
+    "svg_data_uri",
+    "typeset",
+    "unwrap_top_row",
+]
 
 FORMULA_SIZE_PX = 14.0
 """Base font size of typeset formulas, CSS px (1 px = 0.75 pt): matches 10.5 pt body text."""
@@ -140,6 +149,37 @@ def compact_path(d: str, tol: float = PATH_TOLERANCE_PX) -> str:
     return "".join(out)
 
 
+_MATH_OPEN = re.compile(r"^\s*<math\b[^>]*>")
+
+
+def unwrap_top_row(mathml: str) -> str:
+    """``mathml`` without the ``<mrow>`` that holds the whole formula, when there is one.
+
+    ``<math>`` is itself a row (MathML 3, section 3.1.3.1; ziamath turns it into an ``mrow``),
+    so a single attribute-free ``mrow`` child is a second row around the same content. ziamath
+    lays out the children of every row twice (first without stretchy operators, to size them),
+    so that redundant level doubles the typesetting time; the SVG is the same without it.
+    Formulas with line breaks (ziamath handles rows of the top level specially) are returned
+    unchanged, as is anything that is not one ``<math>`` with one such ``<mrow>``.
+    """
+    if "linebreak" in mathml:
+        return mathml
+    try:
+        root = ET.fromstring(mathml)
+    except ET.ParseError:
+        return mathml
+    if len(root) != 1 or (root.text or "").strip():
+        return mathml
+    row = root[0]
+    if row.tag not in (_MATHML_NS + "mrow", "mrow") or row.attrib or (row.tail or "").strip():
+        return mathml
+    head = _MATH_OPEN.match(mathml)
+    body = mathml[head.end() :].strip() if head else ""
+    if not (head and body.startswith("<mrow>") and body.endswith("</mrow></math>")):
+        return mathml
+    return head.group(0) + body[len("<mrow>") : -len("</mrow></math>")] + "</math>"
+
+
 def _compact_svg(svg: str) -> str:
     return _D_ATTR.sub(lambda m: f' d="{compact_path(m.group(1))}"', svg)
 
@@ -165,6 +205,7 @@ def _typeset(latex: str, size: float, inline: bool) -> Typeset:
         except Exception as exc:  # latex2mathml raises several unrelated exception types
             raise FormulaError(f"LaTeX {latex!r} cannot be parsed: {exc!r}") from exc
         _check_mathml(latex, mathml)
+        mathml = unwrap_top_row(mathml)
         saved = ziamath.config.svg2
         ziamath.config.svg2 = False  # plain paths, no <symbol>/<use>: faster in WeasyPrint
         try:
