@@ -242,7 +242,7 @@ def test_refusal_through_the_cli_is_one_line_exit_2(tmp_path, capsys):
     p = tmp_path / "big.yaml"
     p.write_text(
         "bridge: {span: 25, EI: 4.5e10, mass_per_length: 18000}\n"
-        "train: {n_axles: 1000, spacing: 0.02, axle_mass: 17000}\n"
+        "train: {n_axles: 1000, spacing: 0.3, axle_mass: 17000}\n"
     )
     rc = main([str(p)])
     err = capsys.readouterr().err.strip()
