@@ -1,0 +1,278 @@
+"""Where the bridges of a batch run: in this process, a local process pool, or Dask.
+
+One task is one bridge (all its speeds; a task is 0.05-1 s, far above Dask's ~200 us overhead per
+task). Tasks and their answers are plain data (dicts of str, float, int, bool, lists), so they
+cross process and machine boundaries unchanged. Each answer carries the task's ``index``; the
+caller puts answers back in inventory order.
+
+Solver threads: the solver runs its speeds on ``NUMBA_NUM_THREADS`` threads (numba reads the
+variable once, when it is first imported). A worker process sets it from the task before the
+first bridge imports numba, so processes x threads stays within the cores. When ``check_bridge``
+gains a ``workers=`` argument it is passed as well (lead: simplify once it lands).
+"""
+
+from __future__ import annotations
+
+import inspect
+import math
+import multiprocessing
+import os
+import re
+import sys
+import time
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
+from pathlib import Path
+from typing import Any
+
+from calc.batch_io import KNOWN_CHECKS, check_columns, finite_or_none, with_unit
+
+# remove once Check.code lands: today's check names -> the stable codes.
+_CODE_BY_NAME = {
+    "Resonance in speed range": "resonance_in_range",
+    "Governing resonance": "governing_resonance",
+    "Peak DAF in speed range": "peak_daf",
+    "Peak deck acceleration": "deck_acceleration",
+    "Wheel contact": "wheel_contact",
+    "Applicability of Eq. (26)": "applicability",
+}
+
+
+def check_code(check: Any) -> str:
+    """The stable code of a Check: ``check.code`` when the model has it, else from its name.
+
+    Remove the name mapping once Check.code lands.
+    """
+    code = getattr(check, "code", None)
+    if code:
+        return str(code)
+    name = str(check.name)
+    return _CODE_BY_NAME.get(name) or re.sub(r"[^a-z0-9]+", "_", name.lower()).strip("_")
+
+
+def governing_check(checks: Sequence[Any]) -> Any | None:
+    """The verification that governs: a failed one first, then the largest utilisation."""
+    ver = [c for c in checks if not c.informative]
+    if not ver:
+        return None
+
+    def key(c: Any) -> tuple[bool, float]:
+        u = c.utilisation
+        return (not c.passed, u if u is not None and math.isfinite(u) else -math.inf)
+
+    return max(ver, key=key)
+
+
+def flatten(result: Any, ident: str | None) -> dict[str, Any]:
+    """One RESULTS row of a CheckResult (plain values; see calc.batch_io.result_columns)."""
+    conf = result.confirmation
+    gov = governing_check(result.checks)
+    row: dict[str, Any] = {
+        "id": ident,
+        "status": "ok",
+        "error": None,
+        "passed": result.passed,
+        "governing_check": check_code(gov) if gov is not None else None,
+        with_unit("f_1", "Hz"): float(result.f_1),
+        "k": int(result.k),
+        "beta": float(result.beta),
+        "alpha": float(result.alpha),
+        with_unit("v_res", "m/s"): float(result.v_res),
+        "alpha_true": float(conf.alpha_true) if conf is not None else None,
+        "input_sha256": result.input_sha256,
+    }
+    for c in result.checks:
+        code = check_code(c)
+        unit = KNOWN_CHECKS.get(code, c.unit)
+        v, u, p = check_columns(code, unit)
+        row[v] = finite_or_none(c.value)
+        row[u] = finite_or_none(c.utilisation)
+        row[p] = bool(c.passed)
+    return row
+
+
+def error_row(ident: str | None, message: str) -> dict[str, Any]:
+    """The RESULTS row of a bridge that could not be checked."""
+    return {"id": ident, "status": "error", "error": message}
+
+
+def _one_line(exc: BaseException) -> str:
+    text = " ".join(str(exc).split())
+    return text or type(exc).__name__
+
+
+def _limit_threads(threads: int | None) -> None:
+    """Set the solver's thread count for this process, if numba is not loaded yet."""
+    if threads and "numba" not in sys.modules:
+        os.environ["NUMBA_NUM_THREADS"] = str(int(threads))
+
+
+def _worker_init(threads: int | None) -> None:
+    _limit_threads(threads)
+
+
+def run_task(task: dict[str, Any]) -> dict[str, Any]:
+    """Check one bridge. Plain data in and out; never raises for a bad input.
+
+    task: ``index``, ``id``, ``data`` (input mapping), ``confirm`` (None: from the input),
+    ``threads`` (solver threads, None: leave), ``want`` ('row' or 'result'), ``note`` (PDF path
+    or None), ``source`` (for messages), ``sha`` (file hash to report, or None).
+    Returns: ``index``, ``id``, ``seconds``, and ``row`` (want='row') or ``result`` (JSON of the
+    CheckResult) / ``error`` and ``kind`` ('input' or 'internal').
+    """
+    _limit_threads(task.get("threads"))
+    t0 = time.perf_counter()
+    out: dict[str, Any] = {"index": task["index"], "id": task.get("id")}
+    ident = task.get("id")
+    try:
+        from pydantic import ValidationError
+
+        from calc.api import check_bridge
+        from calc.inputs import InputError, format_validation_error
+        from calc.models import BridgeInput
+
+        try:
+            model = BridgeInput.model_validate(task["data"])
+        except ValidationError as err:
+            raise InputError(format_validation_error(err, "<input>")) from None
+        kw: dict[str, Any] = {"confirm": task.get("confirm")}
+        if task.get("threads") and "workers" in inspect.signature(check_bridge).parameters:
+            kw["workers"] = int(task["threads"])
+        res = check_bridge(model, **kw)
+        if task.get("sha"):
+            res = res.model_copy(update={"input_sha256": task["sha"]})
+    except InputError as exc:
+        msg = str(exc).removeprefix("<input>: ")
+        out.update(kind="input", error=msg)
+    except Exception as exc:  # a bridge that breaks the code must not stop the batch
+        out.update(kind="internal", error=f"{type(exc).__name__}: {_one_line(exc)}")
+    else:
+        if task.get("want") == "result":
+            out["result"] = res.model_dump_json()
+        else:
+            out["row"] = flatten(res, ident)
+            note = task.get("note")
+            if note:
+                try:
+                    from calc.report import write_note
+
+                    write_note(res, pdf_path=Path(note))
+                except Exception as exc:  # noqa: BLE001 - reported in the row
+                    out["row"]["status"] = "error"
+                    out["row"]["error"] = f"note not written: {_one_line(exc)}"
+    if "error" in out and task.get("want") != "result":
+        out["row"] = error_row(ident, out["error"])
+    out["seconds"] = time.perf_counter() - t0
+    return out
+
+
+def _lost(task: dict[str, Any], why: str) -> dict[str, Any]:
+    msg = f"the worker was lost: {why}"
+    out = {"index": task["index"], "id": task.get("id"), "kind": "internal", "error": msg,
+           "seconds": 0.0}
+    if task.get("want") != "result":
+        out["row"] = error_row(task.get("id"), msg)
+    return out
+
+
+def cpu_count() -> int:
+    """Cores this process may use."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # macOS, Windows
+        return max(1, os.cpu_count() or 1)
+
+
+def solver_threads(workers: int, requested: int | None = None) -> int:
+    """Solver threads per worker process: the request, else cores // workers (at least 1)."""
+    if requested:
+        return max(1, int(requested))
+    return max(1, cpu_count() // max(1, workers))
+
+
+def run_serial(tasks: Sequence[dict[str, Any]]) -> Iterator[dict[str, Any]]:
+    """In this process, one after the other (``--workers 0``)."""
+    for t in tasks:
+        yield run_task(t)
+
+
+def run_pool(
+    tasks: Sequence[dict[str, Any]], workers: int, threads: int | None
+) -> Iterator[dict[str, Any]]:
+    """A local pool of ``workers`` processes (spawned: no inherited threads or numba state)."""
+    if not tasks:
+        return
+    ctx = multiprocessing.get_context("spawn")
+    ex = ProcessPoolExecutor(
+        max_workers=workers, mp_context=ctx, initializer=_worker_init, initargs=(threads,)
+    )
+    try:
+        futures = {ex.submit(run_task, t): t for t in tasks}
+        for fut in as_completed(futures):
+            try:
+                yield fut.result()
+            except BrokenProcessPool as exc:
+                yield _lost(futures[fut], _one_line(exc) or "process pool broken")
+    finally:
+        ex.shutdown(wait=True, cancel_futures=True)
+
+
+def local_cluster(workers: int, threads: int | None) -> Any:
+    """A dask LocalCluster of ``workers`` processes with one dask thread each."""
+    from distributed import LocalCluster
+
+    return LocalCluster(
+        n_workers=workers,
+        threads_per_worker=1,
+        processes=True,
+        dashboard_address=None,
+        env={"NUMBA_NUM_THREADS": str(threads or 1)},
+    )
+
+
+def run_dask(
+    tasks: Sequence[dict[str, Any]],
+    scheduler: str,
+    workers: int,
+    threads: int | None,
+) -> Iterator[dict[str, Any]]:
+    """On dask.distributed: ``scheduler`` 'local' (a LocalCluster started and closed here) or
+    the address of a running scheduler (``tcp://host:8786``). One task per bridge."""
+    from distributed import Client
+    from distributed import as_completed as dask_completed
+
+    cluster = local_cluster(workers, threads) if scheduler == "local" else None
+    client = Client(cluster if cluster is not None else scheduler, set_as_default=False)
+    try:
+        futures = {}
+        for t in tasks:
+            f = client.submit(run_task, t, pure=False, key=f"bridge-{t['index']}-{os.getpid()}")
+            futures[f.key] = (f, t)
+        for fut in dask_completed([f for f, _ in futures.values()]):
+            try:
+                yield fut.result()
+            except Exception as exc:  # a worker died or the task could not be run
+                yield _lost(futures[fut.key][1], f"{type(exc).__name__}: {_one_line(exc)}")
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def execute(
+    tasks: Sequence[dict[str, Any]],
+    *,
+    workers: int,
+    scheduler: str | None = None,
+    threads: int | None = None,
+) -> Iterator[dict[str, Any]]:
+    """Answers of ``tasks`` as they finish, on the engine chosen by ``workers``/``scheduler``."""
+    if scheduler:
+        return run_dask(tasks, scheduler, max(1, workers), threads)
+    if workers <= 0:
+        return run_serial(tasks)
+    return run_pool(tasks, workers, threads)
+
+
+Progress = Callable[[int, int], None]
