@@ -5,6 +5,7 @@ Public API::
     from calc import check_bridge, load_input
     res = check_bridge("examples/default.yaml", confirm=False)
     res.v_res, res.alpha, res.k
+    results = check_many([inp1, inp2], workers=2)   # CheckResult or the error, in order
 
 Units are SI throughout (m, kg, s, N); see calc.equations for the contract. Importing calc does
 not import the solver (numba, scipy), matplotlib or weasyprint: they load on first use.
@@ -15,4 +16,21 @@ from calc.api import check_bridge
 from calc.inputs import InputError, load_input
 from calc.models import BridgeInput, CheckResult
 
-__all__ = ["BridgeInput", "CheckResult", "InputError", "__version__", "check_bridge", "load_input"]
+__all__ = [
+    "BridgeInput",
+    "CheckResult",
+    "InputError",
+    "__version__",
+    "check_bridge",
+    "check_many",
+    "load_input",
+]
+
+
+def __getattr__(name: str):  # noqa: ANN202 - PEP 562 lazy attribute
+    """``calc.check_many`` loads calc.batch on first use (import calc stays light)."""
+    if name == "check_many":
+        from calc.batch import check_many
+
+        return check_many
+    raise AttributeError(f"module 'calc' has no attribute {name!r}")

@@ -301,7 +301,7 @@ def run_batch(
         wall_time=0.0,
         reused=reused,
         ran=len(todo),
-        engine=engine + (f", {threads} solver threads each" if threads else ""),
+        engine=engine + (f", {threads} solver thread{'s' if threads > 1 else ''} each" if threads else ""),
         results_path=results,
         summary_path=summary_path(results),
         per_bridge=per_bridge,
@@ -510,6 +510,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _fail(f"cannot write the results: {exc}", EXIT_ROW_ERRORS)
     except KeyboardInterrupt:
         return _fail("interrupted; finished rows are in the journal, run again with --resume", 130)
+    except Exception as exc:  # the engine itself failed (scheduler unreachable, ...): no traceback
+        text = " ".join(str(exc).split()) or type(exc).__name__
+        return _fail(f"the batch could not run: {type(exc).__name__}: {text}", EXIT_USAGE)
     if not args.quiet:
         print(summary_text(outcome))
     if outcome.n_errors:

@@ -249,7 +249,7 @@ def run_dask(
         for t in tasks:
             f = client.submit(run_task, t, pure=False, key=f"bridge-{t['index']}-{os.getpid()}")
             futures[f.key] = (f, t)
-        for fut in dask_completed([f for f, _ in futures.values()]):
+        for fut in dask_completed([f for f, _ in futures.values()], loop=client.loop):
             try:
                 yield fut.result()
             except Exception as exc:  # a worker died or the task could not be run
