@@ -6,7 +6,9 @@ workers against 1 (target >= 1.7 on the 2-core reference machine), the mean work
 bridge, and the wall time projected for a 5 000-span inventory on 16 cores from that cost.
 
 Accuracy: each figure is one timed run (perf_counter, resolution << 1 ms); on a shared machine
-the spread between runs is set by the other load, printed as the load average before and after.
+the spread between runs is set by the other load, printed as the load average before and after,
+and by the CPU share each run obtained (its workers' CPU seconds / (wall x workers)); the scaling
+is also printed normalised by that share. The projection uses the CPU seconds per bridge.
 
 Run: python benchmarks/bench_batch.py [--rows N] [--no-dask]
 """
@@ -30,17 +32,20 @@ from calc.resources import resource_dir  # noqa: E402
 PROJECT_SPANS, PROJECT_CORES = 5000, 16
 
 
-def _run(rows, label: str, **kw) -> dict:
+def _run(rows, label: str, workers: int, **kw) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
-        o = run_batch(rows, Path(tmp) / "r.csv", t0=t0, **kw)
+        o = run_batch(rows, Path(tmp) / "r.csv", t0=t0, workers=workers, **kw)
         wall = time.perf_counter() - t0
     n = o.ran
     rate = n / wall
     cost = statistics.fmean(o.per_bridge)
+    cpu = statistics.fmean(o.per_bridge_cpu)
+    share = sum(o.per_bridge_cpu) / (wall * workers)
     print(f"  {label:<34} {n:3d} bridges  {wall:7.1f} s  {rate:6.3f} bridges/s"
-          f"  worker s/bridge {cost:6.2f}  (errors {o.n_errors})")
-    return {"rate": rate, "cost": cost, "wall": wall, "n": n}
+          f"  per bridge: wall {cost:5.2f} s, CPU {cpu:5.2f} s; CPU share of its"
+          f" {workers} core(s) {share:4.0%}  (errors {o.n_errors})")
+    return {"rate": rate, "cost": cost, "cpu": cpu, "wall": wall, "n": n, "share": share}
 
 
 def main() -> None:
@@ -69,16 +74,22 @@ def main() -> None:
         dask = _run(rows, "dask LocalCluster, 2 workers x 1", workers=2, threads=1,
                     scheduler="local")
     speedup = two["rate"] / one["rate"]
-    print(f"scaling 2 workers vs 1: {speedup:.2f} x (target >= 1.7)"
+    print(f"scaling 2 workers vs 1 (wall throughput): {speedup:.2f} x (target >= 1.7)"
           f" -> {'OK' if speedup >= 1.7 else 'BELOW'}")
+    # The same ratio with each run's wall time scaled to the CPU it was given: what the cores
+    # would deliver without other load (the CPU seconds per bridge are the work itself).
+    norm = (two["rate"] / two["share"]) / (one["rate"] / one["share"])
+    print(f"scaling 2 workers vs 1, per CPU share obtained: {norm:.2f} x"
+          f" (CPU s/bridge {one['cpu']:.2f} with 1 worker, {two['cpu']:.2f} with 2)")
     if dask is not None:
         print(f"dask LocalCluster vs process pool (2 workers): {dask['rate'] / two['rate']:.2f} x")
-    cost = one["cost"]
+    cost = one["cpu"]
     eff = speedup / 2
     hours = PROJECT_SPANS * cost / (PROJECT_CORES * min(eff, 1.0)) / 3600
-    print(f"projection: {PROJECT_SPANS} spans x {cost:.2f} s/bridge (1 train, measured with 1"
-          f" worker) on {PROJECT_CORES} cores at the measured parallel efficiency {eff:.0%}:"
-          f" {hours:.2f} h wall (x the number of trains per span for more trains)")
+    print(f"projection: {PROJECT_SPANS} spans x {cost:.2f} CPU s/bridge (1 train, 1 worker) on"
+          f" {PROJECT_CORES} cores at the measured parallel efficiency {min(eff, 1.0):.0%}:"
+          f" {hours:.2f} h wall; at 100 %: {PROJECT_SPANS * cost / PROJECT_CORES / 3600:.2f} h"
+          " (x the number of trains per span for more trains)")
     print(f"load average {os.getloadavg()[0]:.2f} at the end")
 
 

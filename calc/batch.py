@@ -154,7 +154,9 @@ class BatchOutcome:
     results_path: Path | None = None
     summary_path: Path | None = None
     per_bridge: list[float] = field(default_factory=list)
-    """Worker seconds of each bridge checked in this run."""
+    """Worker wall seconds of each bridge checked in this run."""
+    per_bridge_cpu: list[float] = field(default_factory=list)
+    """Worker CPU seconds of each bridge checked in this run."""
 
     @property
     def n_ok(self) -> int:
@@ -282,12 +284,14 @@ def run_batch(
     bar = _Progress(len(todo), progress)
     digests = {t["index"]: d for d, t in todo}
     per_bridge: list[float] = []
+    per_bridge_cpu: list[float] = []
     with Journal(jpath, append=resume) as journal:
         for out in execute([t for _, t in todo], workers=workers, scheduler=scheduler,
                            threads=threads):
             i = out["index"]
             final[i] = out["row"]
             per_bridge.append(float(out.get("seconds", 0.0)))
+            per_bridge_cpu.append(float(out.get("cpu_seconds", 0.0)))
             journal.add(str(out["id"]), digests[i], out["row"])
             bar.step()
     ordered = [final[r.index] for r in rows]
@@ -305,6 +309,7 @@ def run_batch(
         results_path=results,
         summary_path=summary_path(results),
         per_bridge=per_bridge,
+        per_bridge_cpu=per_bridge_cpu,
     )
     columns = result_columns(ordered)
     data = (

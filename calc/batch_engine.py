@@ -20,6 +20,7 @@ import os
 import re
 import sys
 import time
+import uuid
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
@@ -118,11 +119,11 @@ def run_task(task: dict[str, Any]) -> dict[str, Any]:
     task: ``index``, ``id``, ``data`` (input mapping), ``confirm`` (None: from the input),
     ``threads`` (solver threads, None: leave), ``want`` ('row' or 'result'), ``note`` (PDF path
     or None), ``source`` (for messages), ``sha`` (file hash to report, or None).
-    Returns: ``index``, ``id``, ``seconds``, and ``row`` (want='row') or ``result`` (JSON of the
+    Returns: ``index``, ``id``, ``seconds`` (wall), ``cpu_seconds`` (this process), and ``row`` (want='row') or ``result`` (JSON of the
     CheckResult) / ``error`` and ``kind`` ('input' or 'internal').
     """
     _limit_threads(task.get("threads"))
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     out: dict[str, Any] = {"index": task["index"], "id": task.get("id")}
     ident = task.get("id")
     try:
@@ -164,13 +165,14 @@ def run_task(task: dict[str, Any]) -> dict[str, Any]:
     if "error" in out and task.get("want") != "result":
         out["row"] = error_row(ident, out["error"])
     out["seconds"] = time.perf_counter() - t0
+    out["cpu_seconds"] = time.process_time() - c0
     return out
 
 
 def _lost(task: dict[str, Any], why: str) -> dict[str, Any]:
     msg = f"the worker was lost: {why}"
     out = {"index": task["index"], "id": task.get("id"), "kind": "internal", "error": msg,
-           "seconds": 0.0}
+           "seconds": 0.0, "cpu_seconds": 0.0}
     if task.get("want") != "result":
         out["row"] = error_row(task.get("id"), msg)
     return out
@@ -246,8 +248,9 @@ def run_dask(
     client = Client(cluster if cluster is not None else scheduler, set_as_default=False)
     try:
         futures = {}
+        run = uuid.uuid4().hex[:12]  # task keys unique on a shared scheduler
         for t in tasks:
-            f = client.submit(run_task, t, pure=False, key=f"bridge-{t['index']}-{os.getpid()}")
+            f = client.submit(run_task, t, pure=False, key=f"bridge-{run}-{t['index']}")
             futures[f.key] = (f, t)
         for fut in dask_completed([f for f, _ in futures.values()], loop=client.loop):
             try:
