@@ -466,6 +466,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _fail(f"-o: directory {results.parent} does not exist")
     if results.is_dir():
         return _fail(f"-o: {results} is a directory")
+    for given in (args.inventory, args.defaults):
+        if given and Path(given).resolve() == results.resolve():
+            return _fail(f"-o: {results} is an input of the run; not overwritten")
     if suffix == ".parquet":
         try:
             import pyarrow  # noqa: F401

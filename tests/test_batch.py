@@ -310,6 +310,7 @@ def test_check_many_in_order_with_errors_as_values(repo):
         ({"i.csv": f"{HEADER}\nA,{GOOD}\n"}, ["i.csv", "-o", "r.xlsx"], "RESULTS must end in"),
         ({"i.csv": f"{HEADER}\nA,{GOOD}\n"}, ["i.csv", "-o", "nodir/r.csv"], "does not exist"),
         ({"i.csv": "bridge.span\n20\n"}, ["i.csv", "-o", "r.csv"], "no 'id' column"),
+        ({"i.csv": f"{HEADER}\nA,{GOOD}\n"}, ["i.csv", "-o", "i.csv"], "not overwritten"),
         ({"i.csv": "id,bridge.span,bridge.span\n"}, ["i.csv", "-o", "r.csv"], "appears twice"),
         ({"i.csv": "id,bridge,bridge.span\n"}, ["i.csv", "-o", "r.csv"], "overlap"),
         ({"i.csv": "id,bridge span\n"}, ["i.csv", "-o", "r.csv"], "not a dotted input path"),
