@@ -10,7 +10,7 @@ the spread between runs is set by the other load, printed as the load average be
 and by the CPU share each run obtained (its workers' CPU seconds / (wall x workers)); the scaling
 is also printed normalised by that share. The projection uses the CPU seconds per bridge.
 
-Run: python benchmarks/bench_batch.py [--rows N] [--no-dask]
+Run: python benchmarks/bench_batch.py [--rows N] [--repeat N] [--no-dask]
 """
 
 from __future__ import annotations
@@ -52,6 +52,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rows", type=int, default=None, help="first N rows of the inventory")
     ap.add_argument("--no-dask", action="store_true", help="skip the LocalCluster run")
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="run the configurations N times, interleaved; keep each one's fastest")
     args = ap.parse_args()
     ex = resource_dir("examples")
     rows = read_inventory(ex / "inventory.csv", read_defaults(ex / "inventory-defaults.yaml"))
@@ -67,12 +69,21 @@ def main() -> None:
     check_bridge(good[0].data, confirm=True)
     print(f"  warm-up (numba cache) in this process: {time.perf_counter() - t0:.1f} s")
 
-    one = _run(rows, "process pool, 1 worker x 1 thread", workers=1, threads=1)
-    two = _run(rows, "process pool, 2 workers x 1 thread", workers=2, threads=1)
-    dask = None
+    configs = {
+        "one": ("process pool, 1 worker x 1 thread", dict(workers=1, threads=1)),
+        "two": ("process pool, 2 workers x 1 thread", dict(workers=2, threads=1)),
+    }
     if not args.no_dask:
-        dask = _run(rows, "dask LocalCluster, 2 workers x 1", workers=2, threads=1,
-                    scheduler="local")
+        configs["dask"] = (
+            "dask LocalCluster, 2 workers x 1", dict(workers=2, threads=1, scheduler="local")
+        )
+    best: dict[str, dict] = {}
+    for _ in range(max(1, args.repeat)):  # interleaved, so a burst of other load hits all alike
+        for key, (label, kw) in configs.items():
+            r = _run(rows, label, **kw)
+            if key not in best or r["rate"] > best[key]["rate"]:
+                best[key] = r
+    one, two, dask = best["one"], best["two"], best.get("dask")
     speedup = two["rate"] / one["rate"]
     print(f"scaling 2 workers vs 1 (wall throughput): {speedup:.2f} x (target >= 1.7)"
           f" -> {'OK' if speedup >= 1.7 else 'BELOW'}")
