@@ -21,7 +21,7 @@ import re
 import sys
 import time
 import uuid
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
@@ -277,5 +277,3 @@ def execute(
         return run_serial(tasks)
     return run_pool(tasks, workers, threads)
 
-
-Progress = Callable[[int, int], None]
