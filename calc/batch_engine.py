@@ -17,7 +17,6 @@ import inspect
 import math
 import multiprocessing
 import os
-import re
 import sys
 import time
 import uuid
@@ -29,27 +28,10 @@ from typing import Any
 
 from calc.batch_io import KNOWN_CHECKS, check_columns, finite_or_none, with_unit
 
-# remove once Check.code lands: today's check names -> the stable codes.
-_CODE_BY_NAME = {
-    "Resonance in speed range": "resonance_in_range",
-    "Governing resonance": "governing_resonance",
-    "Peak DAF in speed range": "peak_daf",
-    "Peak deck acceleration": "deck_acceleration",
-    "Wheel contact": "wheel_contact",
-    "Applicability of Eq. (26)": "applicability",
-}
-
 
 def check_code(check: Any) -> str:
-    """The stable code of a Check: ``check.code`` when the model has it, else from its name.
-
-    Remove the name mapping once Check.code lands.
-    """
-    code = getattr(check, "code", None)
-    if code:
-        return str(code)
-    name = str(check.name)
-    return _CODE_BY_NAME.get(name) or re.sub(r"[^a-z0-9]+", "_", name.lower()).strip("_")
+    """The stable code of a Check (its registry code)."""
+    return str(check.code)
 
 
 def governing_check(checks: Sequence[Any]) -> Any | None:

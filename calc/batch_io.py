@@ -25,7 +25,6 @@ import json
 import math
 import os
 import re
-import tempfile
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -441,21 +440,10 @@ def read_results(path: str | os.PathLike[str]) -> list[dict[str, Any]]:
 
 
 def atomic_write(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` via a temporary file in the same directory and os.replace.
+    """Write ``data`` to ``path`` atomically (the project's one writer, :mod:`calc.fileio`)."""
+    from calc.fileio import atomic_write as _write
 
-    Replace with calc.fileio once merged.
-    """
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    _write(path, data)
 
 
 # ---------------------------------------------------------------------------------------------
