@@ -32,25 +32,26 @@ MODEL_OSC = 2
 
 
 @njit(cache=True)
-def pieces(n_axles, spacing, span, speed, h_target, tail_time):
+def pieces(x, span, speed, h_target, tail_time):
     """Event pieces.  Returns (t_a, t_b, nsteps, klo, khi, n_forced_pieces).
 
-    Breakpoints are the sorted entry (k l_m / v) and exit ((k l_m + l)/v) times, merged with a
-    relative tolerance.  Piece p carries masses klo[p]..khi[p] (khi < klo: none, free vibration).
+    ``x`` are the axle positions (m, sorted, x[0] = 0): axle k enters at x_k / v and leaves at
+    (x_k + l) / v.  Breakpoints are those sorted times, merged with a relative tolerance.  Piece p
+    carries axles klo[p]..khi[p] (khi < klo: none, free vibration).
     """
-    N = n_axles
-    t_end = ((N - 1) * spacing + span) / speed
+    N = x.shape[0]
+    t_end = (x[N - 1] + span) / speed
     eps = 1e-10 * t_end
     bp = np.empty(2 * N + 2)
     nb = 0
     i = 0
     j = 0
     while i < N or j < N:
-        if j >= N or (i < N and i * spacing / speed <= (j * spacing + span) / speed):
-            tb = i * spacing / speed
+        if j >= N or (i < N and x[i] / speed <= (x[j] + span) / speed):
+            tb = x[i] / speed
             i += 1
         else:
-            tb = (j * spacing + span) / speed
+            tb = (x[j] + span) / speed
             j += 1
         if nb == 0 or tb > bp[nb - 1] + eps:
             bp[nb] = tb
@@ -62,21 +63,19 @@ def pieces(n_axles, spacing, span, speed, h_target, tail_time):
     ns = np.empty(n_p, dtype=np.int64)
     klo = np.empty(n_p, dtype=np.int64)
     khi = np.empty(n_p, dtype=np.int64)
+    hi = -1
+    lo = 0
     for p in range(n_forced):
         a = bp[p]
         b = bp[p + 1]
         t_a[p] = a
         t_b[p] = b
         ns[p] = max(1, int(math.ceil((b - a) / h_target - 1e-9)))
-        # on the span during (a, b): entry < b and exit > a
-        hi = -1
-        for k in range(N):
-            if k * spacing / speed < b - eps:
-                hi = k
-        lo = N
-        for k in range(N - 1, -1, -1):
-            if (k * spacing + span) / speed > a + eps:
-                lo = k
+        # on the span during (a, b): entry < b and exit > a (both monotone in k)
+        while hi + 1 < N and x[hi + 1] / speed < b - eps:
+            hi += 1
+        while lo < N and (x[lo] + span) / speed <= a + eps:
+            lo += 1
         klo[p] = lo
         khi[p] = hi
     if tail_time > 0.0:
@@ -93,13 +92,17 @@ def pieces(n_axles, spacing, span, speed, h_target, tail_time):
       fastmath=True)
 def _rhs(model, eta, sb, cb, cl, sl, klo, khi, n, q, qd, z, zd, qdd, zdd, P,
          amp, kk, omega2, damp, mass, g, speed, ks, cs,
-         phi, G, rr, refactor):
+         phi, G, rr, Gn, refactor):
     """Evaluate q'' (into qdd) and body accelerations (zdd), contact forces into P[k].
 
-    (sb, cb) = sin/cos(pi X_klo / l) of the first mass on the span; the others follow by the
-    fixed rotation (cl, sl) = cos/sin(pi l_m / l) (X_(k+1) = X_k - l_m), which avoids trig calls.
-    The contact matrix I + eta M G and its Cholesky factor (in G) depend on t only: with
-    refactor=False the factor left in G by the previous call at the same time is reused.
+    (sb, cb) = sin/cos(pi X_klo / l) of the first axle on the span; the others follow by the
+    fixed rotations (cl[k], sl[k]) = cos/sin(pi (x_k - x_(k-1)) / l) (X_k = X_(k-1) - (x_k -
+    x_(k-1))), which avoids trig calls.  mass, ks, cs are per-axle arrays.
+    Moving masses: the contact system (I + eta M G) P = ... is m x m for m axles on the span;
+    when m > n the equivalent n x n modal system (I + Phi^T M Phi) q'' = b0 + Phi^T M (g - r)
+    is solved instead (Woodbury identity), so the cost is set by min(m, n).  Either matrix
+    depends on t only: with refactor=False the Cholesky factor left by the previous call at the
+    same time (in G or Gn) is reused.
     """
     m = khi - klo + 1
     for i in range(n):
@@ -111,7 +114,7 @@ def _rhs(model, eta, sb, cb, cl, sl, klo, khi, n, q, qd, z, zd, qdd, zdd, P,
     for a in range(m):
         k = klo + a
         if a > 0:
-            s1, c1 = s1 * cl - c1 * sl, c1 * cl + s1 * sl
+            s1, c1 = s1 * cl[k] - c1 * sl[k], c1 * cl[k] + s1 * sl[k]
         s = s1
         c = c1
         u = 0.0  # W(X_k)
@@ -128,49 +131,91 @@ def _rhs(model, eta, sb, cb, cl, sl, klo, khi, n, q, qd, z, zd, qdd, zdd, P,
             pb += ph * qdd[i]
             s, c = s * c1 + c * s1, c * c1 - s * s1
         if model == MODEL_OSC:
-            f = ks * (z[k] - u) + cs * (zd[k] - ud)
-            P[k] = mass * g + f
-            zdd[k] = -f / mass
+            f = ks[k] * (z[k] - u) + cs[k] * (zd[k] - ud)
+            P[k] = mass[k] * g + f
+            zdd[k] = -f / mass[k]
+        elif eta == 0.0:
+            rr[a] = mass[k] * g
+        elif m > n:
+            rr[a] = mass[k] * (g - r)  # modal (n x n) form: P_k = M_k (g - r_k - phi_k.q'')
         else:
-            rr[a] = mass * (g - eta * (r + pb))
-    if model != MODEL_OSC:
-        if eta != 0.0 and refactor:
-            for a in range(m):
-                for b in range(a + 1):
+            rr[a] = g - (r + pb)  # contact form, scaled by 1/M_k (see below)
+    if model != MODEL_OSC and eta != 0.0 and m > n:
+        if refactor:
+            for i in range(n):
+                for j in range(i + 1):
                     sacc = 0.0
-                    for i in range(n):
-                        sacc += phi[a, i] * phi[b, i]
-                    G[a, b] = eta * mass * sacc
-                G[a, a] += 1.0
-            # Cholesky in place (lower), then solve
+                    for a in range(m):
+                        sacc += mass[klo + a] * phi[a, i] * phi[a, j]
+                    Gn[i, j] = sacc
+                Gn[i, i] += 1.0
+            _chol(Gn, n)
+        # right-hand side b0 + Phi^T M (g - r)  -> solve for q''
+        for i in range(n):
+            sacc = qdd[i]
             for a in range(m):
-                sacc = G[a, a]
-                for e in range(a):
-                    sacc -= G[a, e] * G[a, e]
-                d = math.sqrt(sacc)
-                G[a, a] = d
-                for b in range(a + 1, m):
-                    s2 = G[b, a]
-                    for e in range(a):
-                        s2 -= G[b, e] * G[a, e]
-                    G[b, a] = s2 / d
+                sacc += phi[a, i] * rr[a]
+            qdd[i] = sacc
+        _chol_solve(Gn, n, qdd)
+        for a in range(m):
+            sacc = 0.0
+            for i in range(n):
+                sacc += phi[a, i] * qdd[i]
+            P[klo + a] = rr[a] - mass[klo + a] * sacc
+        return
+    if model != MODEL_OSC:
         if eta != 0.0:
-            for a in range(m):
-                sacc = rr[a]
-                for e in range(a):
-                    sacc -= G[a, e] * rr[e]
-                rr[a] = sacc / G[a, a]
-            for a in range(m - 1, -1, -1):
-                sacc = rr[a]
-                for e in range(a + 1, m):
-                    sacc -= G[e, a] * rr[e]
-                rr[a] = sacc / G[a, a]
+            # (diag(1/M) + G) P = g - (r + Phi b0): the contact system divided row-wise by M_k,
+            # symmetric positive definite for any masses
+            if refactor:
+                for a in range(m):
+                    for b in range(a + 1):
+                        sacc = 0.0
+                        for i in range(n):
+                            sacc += phi[a, i] * phi[b, i]
+                        G[a, b] = sacc
+                    G[a, a] += 1.0 / mass[klo + a]
+                _chol(G, m)
+            _chol_solve(G, m, rr)
         for a in range(m):
             P[klo + a] = rr[a]
     for a in range(m):
         pk = P[klo + a]
         for i in range(n):
             qdd[i] += phi[a, i] * pk
+
+
+@njit(cache=True, nogil=True, inline='always', error_model='numpy', boundscheck=False,
+      fastmath=True)
+def _chol(G, m):
+    """Cholesky factor (lower, in place) of the SPD m x m leading block of G."""
+    for a in range(m):
+        sacc = G[a, a]
+        for e in range(a):
+            sacc -= G[a, e] * G[a, e]
+        d = math.sqrt(sacc)
+        G[a, a] = d
+        for b in range(a + 1, m):
+            s2 = G[b, a]
+            for e in range(a):
+                s2 -= G[b, e] * G[a, e]
+            G[b, a] = s2 / d
+
+
+@njit(cache=True, nogil=True, inline='always', error_model='numpy', boundscheck=False,
+      fastmath=True)
+def _chol_solve(G, m, rr):
+    """Solve (L L^T) y = rr in place, L the lower factor left in G by _chol."""
+    for a in range(m):
+        sacc = rr[a]
+        for e in range(a):
+            sacc -= G[a, e] * rr[e]
+        rr[a] = sacc / G[a, a]
+    for a in range(m - 1, -1, -1):
+        sacc = rr[a]
+        for e in range(a + 1, m):
+            sacc -= G[e, a] * rr[e]
+        rr[a] = sacc / G[a, a]
 
 
 @njit(cache=True, nogil=True, error_model='numpy', boundscheck=False)
@@ -207,19 +252,20 @@ def _hermite_max(w0, d0, w1, d1, h):
 
 
 @njit(cache=True, nogil=True, error_model='numpy', boundscheck=False, fastmath=True)
-def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks, cs,
-        h_target, tail_time, store, t_out, w_out, a_out, p_out, z_out):
+def run(model, n, x, span, rhoA, omega, zeta, mass, g, speed, ks, cs,
+        h_target, tail_time, store, keep_axles, t_out, w_out, a_out, p_out, z_out):
     """Integrate one passage.  Returns (w_max, acc_max, contact_min, w_max_nodes).
 
     w_max is the maximum midspan deflection over the forced phase (Hermite-refined between
     nodes), acc_max the max |midspan acceleration| at nodes, contact_min the minimum contact force
     of any mass on the span at nodes.  If store, fills the per-node history arrays (their length
-    must equal the node count; p_out/z_out pre-filled with NaN by the caller).
+    must equal the node count); if also keep_axles, p_out/z_out (N, nt), pre-filled with NaN by
+    the caller.  x (m), mass (kg), ks (N/m), cs (N s/m): per-axle arrays.
     Releases the GIL: solver.core runs speeds on several threads, one call per speed.
     """
-    N = n_axles
+    N = x.shape[0]
     eta = 1.0 if model == MODEL_MASS else 0.0
-    t_a, t_b, ns, klo_a, khi_a, n_forced = pieces(N, spacing, span, speed, h_target, tail_time)
+    t_a, t_b, ns, klo_a, khi_a, n_forced = pieces(x, span, speed, h_target, tail_time)
     n_p = t_a.shape[0]
     mmax = 1
     for p in range(n_p):
@@ -236,9 +282,13 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
         rem = (i + 1) % 4
         wmid[i] = amp * (1.0 if rem == 1 else (-1.0 if rem == 3 else 0.0))
     phi = np.empty((mmax, n))
-    cl = math.cos(math.pi * spacing / span)
-    sl = math.sin(math.pi * spacing / span)
+    cl = np.ones(N)
+    sl = np.zeros(N)
+    for k in range(1, N):
+        cl[k] = math.cos(math.pi * (x[k] - x[k - 1]) / span)
+        sl[k] = math.sin(math.pi * (x[k] - x[k - 1]) / span)
     G = np.empty((mmax, mmax))
+    Gn = np.empty((n, n))
     rr = np.empty(mmax)
     P = np.zeros(N)
     q = np.zeros(n)
@@ -276,11 +326,11 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
         for st in range(nst + 1):
             t = t_a[p] + st * h
             # stage 1 (also the node's outputs)
-            th = kk[0] * (speed * t - klo * spacing)
+            th = kk[0] * (speed * t - (x[klo] if klo < N else 0.0))
             sb = math.sin(th)
             cb = math.cos(th)
             _rhs(model, eta, sb, cb, cl, sl, klo, khi, n, q, qd, z, zd, qdd, zdd, P, amp, kk,
-                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr,
+                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr, Gn,
                  st == 0)
             wm = 0.0
             wd = 0.0
@@ -310,9 +360,10 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
                 t_out[node] = t
                 w_out[node] = wm
                 a_out[node] = am
-                for k in range(klo, khi + 1):
-                    p_out[k, node] = P[k]
-                    z_out[k, node] = z[k]
+                if keep_axles:
+                    for k in range(klo, khi + 1):
+                        p_out[k, node] = P[k]
+                        z_out[k, node] = z[k]
             w_prev = wm
             d_prev = wd
             h_prev = h
@@ -334,7 +385,7 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
             sb2 = sb * ch + cb * sh
             cb2 = cb * ch - sb * sh
             _rhs(model, eta, sb2, cb2, cl, sl, klo, khi, n, tq, tv, tz, tzd, qdd, zdd, P, amp, kk,
-                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr,
+                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr, Gn,
                  True)
             for i in range(n):
                 sq[i] += 2.0 * tv[i]
@@ -351,7 +402,7 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
                 tz[k] = z[k] + h2 * vz
                 tzd[k] = zd[k] + h2 * zdd[k]
             _rhs(model, eta, sb2, cb2, cl, sl, klo, khi, n, tq, tv, tz, tzd, qdd, zdd, P, amp, kk,
-                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr,
+                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr, Gn,
                  False)
             for i in range(n):
                 sq[i] += 2.0 * tv[i]
@@ -370,7 +421,7 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
             sb4 = sb2 * ch + cb2 * sh
             cb4 = cb2 * ch - sb2 * sh
             _rhs(model, eta, sb4, cb4, cl, sl, klo, khi, n, tq, tv, tz, tzd, qdd, zdd, P, amp, kk,
-                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr,
+                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr, Gn,
                  True)
             h6 = h / 6.0
             for i in range(n):
@@ -380,3 +431,172 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
                 z[k] += h6 * (sz[k] + tzd[k])
                 zd[k] += h6 * (szd[k] + zdd[k])
     return w_max, acc_max, c_min, w_max_nodes
+
+
+@njit(cache=True, nogil=True, error_model='numpy', boundscheck=False)
+def _phi1(zc):
+    """(e^z - 1) / z for complex z, with its Taylor series near 0 (no cancellation)."""
+    if abs(zc) < 1e-3:
+        return 1.0 + zc * (0.5 + zc * (1.0 / 6.0 + zc * (1.0 / 24.0 + zc / 120.0)))
+    return (np.exp(zc) - 1.0) / zc
+
+
+@njit(cache=True, nogil=True, error_model='numpy', boundscheck=False)
+def _mode_step(om, zeta, Om, h):
+    """Exact one-step maps of q'' + 2 zeta om q' + om^2 q = a sin(Om tau) + b cos(Om tau).
+
+    Returns (F11, F12, F21, F22, B11, B12, B21, B22): (q, q')(h) = F (q, q')(0) + B (a, b) for a
+    step of length h starting at tau = 0 (Duhamel's integral in closed form; underdamped, zeta <
+    1).  With lambda = -zeta om + i om_d, the response to e^(i Om tau) from rest is
+    (J(lambda) - J(conj lambda)) / (2 i om_d), J(mu) = int_0^h e^(mu (h - s)) e^(i Om s) ds
+    = e^(mu h) h phi1((i Om - mu) h), finite also at resonance (Om = om, zeta = 0).
+    """
+    omd = om * math.sqrt(1.0 - zeta * zeta)
+    e = math.exp(-zeta * om * h)
+    c = math.cos(omd * h)
+    s = math.sin(omd * h)
+    zr = zeta * om / omd
+    F11 = e * (c + zr * s)
+    F12 = e * s / omd
+    F21 = -e * om * om * s / omd
+    F22 = e * (c - zr * s)
+    lam = complex(-zeta * om, omd)
+    lamc = complex(-zeta * om, -omd)
+    iOm = complex(0.0, Om)
+    J1 = np.exp(lam * h) * h * _phi1((iOm - lam) * h)
+    J2 = np.exp(lamc * h) * h * _phi1((iOm - lamc) * h)
+    den = complex(0.0, 2.0 * omd)
+    Q = (J1 - J2) / den
+    Qd = (lam * J1 - lamc * J2) / den
+    # sin(Om tau) = Im e^(i Om tau), cos = Re
+    return F11, F12, F21, F22, Q.imag, Q.real, Qd.imag, Qd.real
+
+
+@njit(cache=True, nogil=True, error_model='numpy', boundscheck=False)
+def run_force(n, x, span, rhoA, omega, zeta, mass, g, speed, h_target, tail_time, store,
+              t_out, w_out, a_out):
+    """Moving forces, exact per mode.  Returns (w_max, acc_max, w_max_nodes).
+
+    Between two events the modal load of mode i is sum_k M_k g w_i(v t - x_k) = alpha sin(Om_i t)
+    + beta cos(Om_i t), Om_i = i pi v / l: one harmonic.  Each piece is cut into equal steps of
+    at most h_target and advanced by the exact one-step maps of _mode_step (no truncation error;
+    the load coefficients rotate exactly from step to step).  The step only sets where the
+    history is sampled: w_max is Hermite-refined between nodes from (w, dw/dt), acc_max from
+    (acc, jerk), both exact at the nodes.  Same outputs and node layout as ``run``.
+    """
+    N = x.shape[0]
+    t_a, t_b, ns, klo_a, khi_a, n_forced = pieces(x, span, speed, h_target, tail_time)
+    n_p = t_a.shape[0]
+    amp = math.sqrt(2.0 / (rhoA * span))
+    kk = np.empty(n)
+    Om = np.empty(n)
+    omega2 = np.empty(n)
+    damp = np.empty(n)
+    wmid = np.empty(n)
+    for i in range(n):
+        kk[i] = (i + 1) * math.pi / span
+        Om[i] = kk[i] * speed
+        omega2[i] = omega[i] * omega[i]
+        damp[i] = 2.0 * zeta * omega[i]
+        rem = (i + 1) % 4
+        wmid[i] = amp * (1.0 if rem == 1 else (-1.0 if rem == 3 else 0.0))
+    # per axle and mode: M_k g amp cos / sin(kk_i x_k)
+    cx = np.empty((N, n))
+    sx = np.empty((N, n))
+    for k in range(N):
+        for i in range(n):
+            f = mass[k] * g * amp
+            cx[k, i] = f * math.cos(kk[i] * x[k])
+            sx[k, i] = f * math.sin(kk[i] * x[k])
+    q = np.zeros(n)
+    qd = np.zeros(n)
+    al = np.empty(n)  # coefficient of sin(Om tau) of the load, local step time tau
+    be = np.empty(n)  # coefficient of cos(Om tau) = load at the node
+    ch = np.empty(n)
+    sh = np.empty(n)
+    F = np.empty((n, 8))
+    w_max = 0.0
+    w_max_nodes = 0.0
+    acc_max = 0.0
+    w_prev = 0.0
+    d_prev = 0.0
+    a_prev = 0.0
+    j_prev = 0.0
+    h_prev = 0.0
+    node = 0
+    for p in range(n_p):
+        klo = klo_a[p]
+        khi = khi_a[p]
+        forced = p < n_forced
+        nst = ns[p]
+        h = (t_b[p] - t_a[p]) / nst
+        t0 = t_a[p]
+        for i in range(n):
+            sc = 0.0
+            ss = 0.0
+            for k in range(klo, khi + 1):
+                sc += cx[k, i]
+                ss += sx[k, i]
+            # load = sc sin(Om t) - ss cos(Om t); at t = t0 + tau:
+            c0 = math.cos(Om[i] * t0)
+            s0 = math.sin(Om[i] * t0)
+            al[i] = sc * c0 + ss * s0
+            be[i] = sc * s0 - ss * c0
+            ch[i] = math.cos(Om[i] * h)
+            sh[i] = math.sin(Om[i] * h)
+            res = _mode_step(omega[i], zeta, Om[i], h)
+            for e in range(8):
+                F[i, e] = res[e]
+        for st in range(nst + 1):
+            t = t0 + st * h
+            wm = 0.0
+            wd = 0.0
+            am = 0.0
+            jm = 0.0
+            for i in range(n):
+                qdd = be[i] - damp[i] * qd[i] - omega2[i] * q[i]
+                wm += wmid[i] * q[i]
+                wd += wmid[i] * qd[i]
+                am += wmid[i] * qdd
+                jm += wmid[i] * (Om[i] * al[i] - damp[i] * qdd - omega2[i] * qd[i])
+            if forced and not (node > 0 and st == 0):
+                if wm > w_max_nodes:
+                    w_max_nodes = wm
+                if node > 0 and d_prev > 0.0 and wd <= 0.0:
+                    hm = _hermite_max(w_prev, d_prev, wm, wd, h_prev)
+                    if hm > w_max:
+                        w_max = hm
+                if wm > w_max:
+                    w_max = wm
+                if node > 0 and j_prev > 0.0 and jm <= 0.0:
+                    hm = _hermite_max(a_prev, j_prev, am, jm, h_prev)
+                    if hm > acc_max:
+                        acc_max = hm
+                if node > 0 and j_prev < 0.0 and jm >= 0.0:
+                    hm = _hermite_max(-a_prev, -j_prev, -am, -jm, h_prev)
+                    if hm > acc_max:
+                        acc_max = hm
+                if abs(am) > acc_max:
+                    acc_max = abs(am)
+            if store:
+                t_out[node] = t
+                w_out[node] = wm
+                a_out[node] = am
+            w_prev = wm
+            d_prev = wd
+            a_prev = am
+            j_prev = jm
+            h_prev = h
+            if st == nst:
+                break
+            node += 1
+            for i in range(n):
+                a0 = al[i]
+                b0 = be[i]
+                q0 = q[i]
+                v0 = qd[i]
+                q[i] = F[i, 0] * q0 + F[i, 1] * v0 + F[i, 4] * a0 + F[i, 5] * b0
+                qd[i] = F[i, 2] * q0 + F[i, 3] * v0 + F[i, 6] * a0 + F[i, 7] * b0
+                al[i] = a0 * ch[i] - b0 * sh[i]
+                be[i] = b0 * ch[i] + a0 * sh[i]
+    return w_max, acc_max, w_max_nodes

@@ -12,13 +12,16 @@ UNIT / SIGN CONTRACT (holds for every public function and result of this package
 * contact_force P_k(t) is the force mass k presses DOWN on the beam: M g when nothing moves
   (paper Eq. 1: P_k = M (g + eta d2W(X_k,t)/dt2) in the paper's upward sign).  It is NaN while the
   mass is off the span.  Wheel separation would be P_k < 0.
-* Mass k = 0..N-1 is at X_k(t) = v t - k l_m, acts while 0 <= X_k <= l; first mass enters at
-  t = 0; zero initial conditions.  Forced phase: 0 <= t <= ((N-1) l_m + l)/v.
-* W_stat = M g l^3 / (48 EI) (exact static midspan deflection of one mass), w_n = w_mid / W_stat,
-  DAF = max w_n over the forced phase (paper Sec. 4).
+* Axle k = 0..N-1 (mass M_k) is at X_k(t) = v t - x_k (x_0 = 0 < x_1 < ...; x_k = k l_m for the
+  paper's equal train), acts while 0 <= X_k <= l; the first axle enters at t = 0; zero initial
+  conditions.  Forced phase: 0 <= t <= (x_(N-1) + l)/v.
+* W_stat = M_max g l^3 / (48 EI) (exact static midspan deflection of the heaviest axle),
+  w_n = w_mid / W_stat, DAF = max w_n over the forced phase (paper Sec. 4 for equal axles).
 
 Numerics: mass-normalised modes w_i = sqrt(2/(rhoA l)) sin(i pi x/l), omega_i = (i pi/l)^2
-sqrt(EI/rhoA) (paper Sec. 4).  Classical RK4 with a fixed number of steps per piece between the
+sqrt(EI/rhoA) (paper Sec. 4).  Moving forces: exact per mode (the load of each mode is one
+harmonic between events; exact one-step maps, no truncation error).  Masses and oscillators:
+classical RK4 with a fixed number of steps per piece between the
 sorted entry/exit event times (the coefficient matrices of Eq. 9 are continuous but have kinks
 there), step <= T_top / steps_per_period, T_top = period of the highest mode included (or of the
 suspension, if faster).  The DAF maximum between nodes is refined with the cubic Hermite
@@ -31,6 +34,7 @@ import math
 import os
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
+from typing import NamedTuple
 
 import numba
 import numpy as np
@@ -44,6 +48,8 @@ __all__ = [
     "SimulationResult",
     "SweepResult",
     "ResonanceResult",
+    "WorkEstimate",
+    "estimate_work",
     "simulate",
     "sweep",
     "daf_spectrum",
@@ -55,6 +61,9 @@ __all__ = [
 #: moving-force trains, 3 and 5 modes, v/v_p in 0.5..1.1 (the error is 4th order: the RK4 phase
 #: error of the highest mode); see tests/test_solver_convergence.py.
 DEFAULT_STEPS_PER_PERIOD = 24
+#: RK4 models: passages longer than this many periods of the highest mode get proportionally
+#: more steps per period (4th-order rule, see _rk4_steps_per_period).
+RK4_REF_PERIODS = 400.0
 #: Cap on the number of RK4 steps of one passage (forced phase + tail); above it ValueError.
 MAX_STEPS = 5_000_000
 #: Standard gravity, m/s^2 (DAF, w_n are independent of it; contact forces scale with it).
@@ -74,14 +83,18 @@ class SimulationResult:
     w_mid         (nt,)   midspan deflection W(l/2, t), m
     w_n           (nt,)   w_mid / W_stat, -
     acc_mid       (nt,)   midspan acceleration, m/s^2
-    contact_force (N, nt) force mass k presses on the beam, N; NaN while mass k is off the span
+    contact_force (N, nt) force axle k presses on the beam, N; NaN while axle k is off the span
+                          (shape (0, nt) with keep_axle_histories=False)
     body_disp     (N, nt) body displacement (oscillator model; for mass/force: zeros on span),
                           m, positive down from its static position on a rigid track; NaN off span
-    daf           max w_n over the forced phase (Hermite-refined)
-    acc_max       max |acc_mid| over the forced phase (at nodes), m/s^2
-    contact_min   min contact force of any mass on the span (at nodes), N
-    t_forced_end  ((N-1) l_m + l)/v, s
-    w_stat        M g l^3/(48 EI), m
+                          (shape (0, nt) with keep_axle_histories=False)
+    daf           w_max / W_stat (Hermite-refined maximum; paper Sec. 4 for equal axles)
+    w_max         max midspan deflection over the forced phase (Hermite-refined), m
+    acc_max       max |acc_mid| over the forced phase, m/s^2 (force model: Hermite-refined from
+                  the exact jerk; mass/oscillator: at nodes)
+    contact_min   min contact force of any axle on the span (at nodes), N
+    t_forced_end  (x_(N-1) + l)/v, s
+    w_stat        M_max g l^3/(48 EI) with M_max the HEAVIEST axle mass, m
     """
 
     t: np.ndarray
@@ -99,14 +112,16 @@ class SimulationResult:
     model: str
     n_modes: int
     steps_per_period: int
+    w_max: float
 
 
 @dataclass(frozen=True)
 class SweepResult:
     """Per-speed scalar results (arrays of the shape of ``speeds``).
 
-    daf (-), acc_max (max |midspan acceleration| over the forced phase, m/s^2), contact_min
-    (minimum contact force of any mass while on the span, N).
+    daf = w_max / w_stat (-), w_max (max midspan deflection over the forced phase, m), acc_max
+    (max |midspan acceleration| over the forced phase, m/s^2), contact_min (minimum contact force
+    of any axle while on the span, N); w_stat = M_max g l^3/(48 EI) of the HEAVIEST axle, m.
     """
 
     speeds: np.ndarray
@@ -117,6 +132,7 @@ class SweepResult:
     model: str
     n_modes: int
     steps_per_period: int
+    w_max: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -134,6 +150,19 @@ class ResonanceResult:
     coarse_speeds: np.ndarray
     coarse_daf: np.ndarray
     n_evaluations: int
+
+
+class WorkEstimate(NamedTuple):
+    """Cost of a run before it starts (see :func:`estimate_work`).
+
+    steps: time steps summed over all speeds; axle_steps: sum over speeds and steps of the axles
+    on the span (the contact work of the mass/oscillator models); history_bytes: memory of the
+    arrays of one :func:`simulate` at the slowest speed with keep_axle_histories=True, bytes.
+    """
+
+    steps: int
+    axle_steps: int
+    history_bytes: int
 
 
 # --------------------------------------------------------------------------- validation
@@ -172,6 +201,75 @@ def _int_range(name, value, lo, hi=None):
     return value
 
 
+def _per_axle(name, value, N, positive):
+    """Scalar or length-N array -> float array (N,); positive (> 0) or non-negative (>= 0)."""
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number or an array of numbers") from None
+    if arr.ndim == 0:
+        arr = np.full(N, float(arr))
+    elif arr.ndim != 1 or arr.size != N:
+        raise ValueError(f"{name} must be a scalar or have one value per axle ({N}), "
+                         f"got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite")
+    if positive and np.any(arr <= 0.0):
+        raise ValueError(f"{name} must be positive (> 0)")
+    if not positive and np.any(arr < 0.0):
+        raise ValueError(f"{name} must be non-negative")
+    return np.ascontiguousarray(arr)
+
+
+def _axles(n_axles, spacing, axle_mass, axle_positions, axle_masses):
+    """(positions x [m], masses [kg]) from either train form.
+
+    Old form: n_axles N equal axles of axle_mass at x_k = k * spacing.  New form: axle_positions
+    (m, strictly increasing, any origin: shifted so that the leading axle is at 0) and axle_masses
+    (kg, > 0, scalar for all or one per axle).  Exactly one form must be given.
+    """
+    old = (n_axles, spacing, axle_mass)
+    new = (axle_positions, axle_masses)
+    if any(v is not None for v in new):
+        if n_axles is not None or axle_mass is not None or spacing is not None:
+            raise ValueError("give the train either as axle_positions/axle_masses or as "
+                             "n_axles/spacing/axle_mass, not both")
+        if axle_positions is None:
+            raise ValueError("axle_positions is required with axle_masses")
+        if axle_masses is None:
+            raise ValueError("axle_masses is required with axle_positions")
+        try:
+            x = np.array(axle_positions, dtype=float)
+        except (TypeError, ValueError):
+            raise ValueError("axle_positions must be an array of numbers (m)") from None
+        if x.ndim != 1 or x.size == 0:
+            raise ValueError(f"axle_positions must be a non-empty 1-D array, got shape {x.shape}")
+        if not np.all(np.isfinite(x)):
+            raise ValueError("axle_positions must be finite (m)")
+        if x.size > 1 and not np.all(np.diff(x) > 0.0):
+            i = int(np.flatnonzero(np.diff(x) <= 0.0)[0])
+            raise ValueError(f"axle_positions must be strictly increasing (from the leading "
+                             f"axle backwards); axle {i + 1} at {x[i + 1]!r} m follows {x[i]!r} m")
+        if x[0] != 0.0:
+            x = x - x[0]
+        m = _per_axle("axle_masses", axle_masses, x.size, positive=True)
+        return np.ascontiguousarray(x), m
+    if n_axles is None and axle_mass is None and spacing is None:
+        raise ValueError("give the train: axle_positions and axle_masses (or n_axles, spacing "
+                         "and axle_mass)")
+    if n_axles is None:
+        raise ValueError("n_axles is required with spacing/axle_mass")
+    N = _int_range("n_axles", old[0], 1)
+    if N > 1 or spacing is not None:
+        sp = _pos("spacing", spacing)
+    else:
+        sp = 1.0
+    if axle_mass is None:
+        raise ValueError("axle_mass is required with n_axles")
+    M = _pos("axle_mass", axle_mass)
+    return np.arange(N) * sp, np.full(N, M)
+
+
 @dataclass(frozen=True)
 class _Setup:
     model: str
@@ -183,40 +281,68 @@ class _Setup:
     EI: float
     omega: np.ndarray
     zeta: float
-    mass: float
-    spacing: float
-    ks: float
-    cs: float
+    x: np.ndarray
+    masses: np.ndarray
+    ks: np.ndarray
+    cs: np.ndarray
     spp: int
     omega_top: float
     g: float
 
     @property
     def w_stat(self):
-        return self.mass * self.g * self.span**3 / (48.0 * self.EI)
+        return float(self.masses.max()) * self.g * self.span**3 / (48.0 * self.EI)
 
-    def h_target(self):
-        return 2.0 * math.pi / self.omega_top / self.spp
+    @property
+    def length(self):
+        return float(self.x[-1])
+
+    def h_target(self, speed):
+        """Time step (s) for a passage at ``speed``: T_top / spp, T_top the period of the highest
+        mode included (or of the suspension, if faster); for the RK4 models (mass, oscillator) the
+        step is further shortened on long passages, see :func:`_rk4_steps_per_period`."""
+        spp = self.spp
+        if self.code != _k.MODEL_FORCE:
+            spp = _rk4_steps_per_period(spp, self.omega_top, self.passage_time(speed))
+        return 2.0 * math.pi / self.omega_top / spp
+
+    def passage_time(self, speed):
+        return (self.length + self.span) / speed
+
+    def steps(self, speed, tail_time=0.0):
+        return (self.passage_time(speed) + tail_time) / self.h_target(speed) + 2 * self.N + 2
 
     def check_steps(self, speed, tail_time=0.0):
-        t_end = ((self.N - 1) * self.spacing + self.span) / speed + tail_time
-        est = t_end / self.h_target() + 2 * self.N + 2
+        est = self.steps(speed, tail_time)
         if est > MAX_STEPS:
             raise ValueError(
-                f"speed={speed:g} m/s would need about {est:.3g} RK4 steps (> MAX_STEPS="
+                f"speed={speed:g} m/s would need about {est:.3g} time steps (> MAX_STEPS="
                 f"{MAX_STEPS}); reduce n_modes, steps_per_period or tail_periods, or raise speed"
             )
 
 
-def _setup(EI, rhoA, span, n_axles, spacing, axle_mass, model, n_modes, damping,
-           steps_per_period, suspension_stiffness, suspension_damping, gravity):
+def _rk4_steps_per_period(spp, omega_top, t_pass):
+    """RK4 steps per period actually used for a passage of duration t_pass (s).
+
+    The RK4 phase error per period is ~ (2 pi / spp)^4 / 120 rad; accumulated over the passage's
+    n_p = t_pass omega_top / 2 pi periods it shifts a resonant build-up.  The DAF error measured
+    at spp = 24 stays < 6e-5 up to n_p ~ RK4_REF_PERIODS periods of the top mode (Table 1 trains);
+    beyond that the step is scaled to keep n_p / spp^4 constant (4th-order error):
+    spp_eff = spp * max(1, n_p / RK4_REF_PERIODS)^(1/4).
+    """
+    n_p = t_pass * omega_top / (2.0 * math.pi)
+    if n_p <= RK4_REF_PERIODS:
+        return spp
+    return int(math.ceil(spp * (n_p / RK4_REF_PERIODS) ** 0.25))
+
+
+def _setup(EI, rhoA, span, n_axles, spacing, axle_mass, axle_positions, axle_masses, model,
+           n_modes, damping, steps_per_period, suspension_stiffness, suspension_damping, gravity):
     EI = _pos("EI", EI)
     rhoA = _pos("rhoA", rhoA)
     span = _pos("span", span)
-    N = _int_range("n_axles", n_axles, 1)
-    spacing = _pos("spacing", spacing) if N > 1 else (
-        _pos("spacing", spacing) if spacing is not None else 1.0)
-    mass = _pos("axle_mass", axle_mass)
+    x, masses = _axles(n_axles, spacing, axle_mass, axle_positions, axle_masses)
+    N = x.size
     if model not in _MODELS:
         raise ValueError(f"model must be one of {sorted(_MODELS)}, got {model!r}")
     n = _int_range("n_modes", n_modes, 1, 50)
@@ -225,27 +351,27 @@ def _setup(EI, rhoA, span, n_axles, spacing, axle_mass, model, n_modes, damping,
         raise ValueError(f"damping (modal damping ratio) must be < 1, got {damping!r}")
     spp = _int_range("steps_per_period", steps_per_period, 4)
     g = _pos("gravity", gravity)
-    ks = 0.0
-    cs = 0.0
+    ks = np.zeros(N)
+    cs = np.zeros(N)
     omega = (np.arange(1, n + 1) * math.pi / span) ** 2 * math.sqrt(EI / rhoA)
     omega_top = float(omega[-1])
     if model == "oscillator":
         if suspension_stiffness is None:
             raise ValueError("suspension_stiffness is required for model='oscillator'")
-        ks = _pos("suspension_stiffness", suspension_stiffness)
-        cs = _nonneg("suspension_damping", suspension_damping)
-        beta = mass / (rhoA * span)
+        ks = _per_axle("suspension_stiffness", suspension_stiffness, N, positive=True)
+        cs = _per_axle("suspension_damping", suspension_damping, N, positive=False)
+        beta = masses / (rhoA * span)
         # bound of the fastest wheel-spring frequency (body on spring over the modal beam)
-        om_s = math.sqrt(ks / mass * (1.0 + 2.0 * n * beta))
+        om_s = np.sqrt(ks / masses * (1.0 + 2.0 * n * beta))
         # damper: keep h c_s (1/M + 2n/(rhoA l)) well inside the RK4 stability region
-        om_c = cs / mass * (1.0 + 2.0 * n * beta)
-        omega_top = max(omega_top, om_s, om_c)
+        om_c = cs / masses * (1.0 + 2.0 * n * beta)
+        omega_top = max(omega_top, float(om_s.max()), float(om_c.max()))
     else:
         if suspension_stiffness is not None:
-            _pos("suspension_stiffness", suspension_stiffness)
-        _nonneg("suspension_damping", suspension_damping)
-    return _Setup(model, _MODELS[model], n, N, span, rhoA, EI, omega, zeta, mass, spacing,
-                  ks, cs, spp, omega_top, g)
+            _per_axle("suspension_stiffness", suspension_stiffness, N, positive=True)
+        _per_axle("suspension_damping", suspension_damping, N, positive=False)
+    return _Setup(model, _MODELS[model], n, N, span, rhoA, EI, omega, zeta, x, masses, ks, cs,
+                  spp, omega_top, g)
 
 
 def _speeds_array(speeds):
@@ -260,52 +386,13 @@ def _speeds_array(speeds):
     return arr
 
 
-# --------------------------------------------------------------------------- public API
-
-
-def simulate(*, EI, rhoA, span, n_axles, spacing, axle_mass, speed, model="mass", n_modes=3,
-             damping=0.0, steps_per_period=DEFAULT_STEPS_PER_PERIOD, tail_periods=0.0,
-             suspension_stiffness=None, suspension_damping=0.0, gravity=GRAVITY):
-    """Time history of one passage of N equal axles (paper Eq. 1-22; oscillator: Yang et al. 2000).
-
-    EI [N m^2], rhoA [kg/m], span l [m], n_axles N [-], spacing l_m [m], axle_mass M [kg],
-    speed v [m/s]; model "mass" (Eq. 9-18, eta = 1), "force" (eta = 0) or "oscillator"
-    (sprung body M on suspension_stiffness K_s [N/m] and suspension_damping c_s [N s/m] over a
-    massless wheel in permanent contact); n_modes n in 1..50 (paper: 3); damping = modal damping
-    ratio zeta [-] of every beam mode (adds 2 zeta omega_i to the modal damping); steps_per_period
-    = RK4 steps per period of the highest mode (default DEFAULT_STEPS_PER_PERIOD);
-    tail_periods = free vibration appended after the last exit, in periods T_1 of the bare beam
-    (not part of DAF); gravity [m/s^2].
-
-    Returns SimulationResult (positive DOWN; see the module contract).  DAF = max W(l/2,t)/W_stat
-    over the forced phase, W_stat = M g l^3/(48 EI) (paper Sec. 4).
-    """
-    s = _setup(EI, rhoA, span, n_axles, spacing, axle_mass, model, n_modes, damping,
-               steps_per_period, suspension_stiffness, suspension_damping, gravity)
-    v = _pos("speed", speed)
-    tail = _nonneg("tail_periods", tail_periods) * 2.0 * math.pi / float(s.omega[0])
-    s.check_steps(v, tail)
-    h = s.h_target()
-    _, _, ns, _, _, _ = _k.pieces(s.N, s.spacing, s.span, v, h, tail)
-    nt = int(ns.sum()) + 1
-    t = np.empty(nt)
-    w = np.empty(nt)
-    a = np.empty(nt)
-    p = np.full((s.N, nt), np.nan)
-    z = np.full((s.N, nt), np.nan)
-    wmax, amax, cmin, _ = _k.run(s.code, s.n, s.N, s.span, s.rhoA, s.omega, s.zeta, s.mass, s.g,
-                                 v, s.spacing, s.ks, s.cs, h, tail, True, t, w, a, p, z)
-    ws = s.w_stat
-    for arr in (t, w, a, p, z):
-        arr.setflags(write=False)
-    wn = w / ws
-    wn.setflags(write=False)
-    return SimulationResult(
-        t=t, w_mid=w, w_n=wn, acc_mid=a, contact_force=p, body_disp=z, daf=float(wmax / ws),
-        acc_max=float(amax), contact_min=float(cmin),
-        t_forced_end=((s.N - 1) * s.spacing + s.span) / v, w_stat=ws, speed=v, model=s.model,
-        n_modes=s.n, steps_per_period=s.spp,
-    )
+def _workers(workers, n_tasks):
+    """Threads to use: None -> one per available core; int n >= 1 -> at most n."""
+    if workers is None:
+        nth = _n_threads()
+    else:
+        nth = _int_range("workers", workers, 1)
+    return max(1, min(nth, n_tasks))
 
 
 def _n_threads():
@@ -315,79 +402,206 @@ def _n_threads():
         return max(1, min(int(numba.config.NUMBA_NUM_THREADS), os.cpu_count() or 1))
 
 
-_POOL = None
+def _parallel(fn, n_tasks, nth):
+    """Run fn(j) for j in range(nth) on nth threads (a pool made for this call), or inline."""
+    if nth == 1:
+        fn(0)
+        return
+    with ThreadPoolExecutor(max_workers=nth, thread_name_prefix="solver") as pool:
+        for f in [pool.submit(fn, j) for j in range(nth)]:
+            f.result()
 
 
-def _pool():
-    global _POOL
-    if _POOL is None:
-        _POOL = ThreadPoolExecutor(max_workers=_n_threads(), thread_name_prefix="solver")
-    return _POOL
+_D1 = np.empty(1)
+_D2 = np.empty((1, 1))
 
 
-def _run_speeds(s, flat):
+def _one(s, v, h, tail=0.0, store=False, keep=False, t=_D1, w=_D1, a=_D1, p=_D2, z=_D2):
+    """One passage: (w_max, acc_max, contact_min) from the exact force kernel or RK4."""
+    if s.code == _k.MODEL_FORCE:
+        wmax, amax, _ = _k.run_force(s.n, s.x, s.span, s.rhoA, s.omega, s.zeta, s.masses, s.g,
+                                     v, h, tail, store, t, w, a)
+        return wmax, amax, float(s.masses.min()) * s.g
+    wmax, amax, cmin, _ = _k.run(s.code, s.n, s.x, s.span, s.rhoA, s.omega, s.zeta, s.masses,
+                                 s.g, v, s.ks, s.cs, h, tail, store, keep, t, w, a, p, z)
+    return wmax, amax, cmin
+
+
+def _legacy_rk4_force(s, v):
+    """The pre-exact path for moving forces (RK4 at s.spp), kept for benchmarks/bench_trains."""
+    h = 2.0 * math.pi / s.omega_top / s.spp
+    return _k.run(_k.MODEL_FORCE, s.n, s.x, s.span, s.rhoA, s.omega, s.zeta, s.masses, s.g, v,
+                  s.ks, s.cs, h, 0.0, False, False, _D1, _D1, _D1, _D2, _D2)[:3]
+
+
+# --------------------------------------------------------------------------- public API
+
+_TRAIN_DOC = """
+    Train: either ``axle_positions`` x_k [m] (strictly increasing from the leading axle
+    backwards; shifted so that x_0 = 0; axle k enters the span at t = x_k / v) with
+    ``axle_masses`` M_k [kg] (> 0; one per axle or a scalar for all), or the uniform form
+    ``n_axles`` N, ``spacing`` l_m [m], ``axle_mass`` M [kg] (x_k = k l_m).  Exactly one form;
+    both or neither is a ValueError.  Forces are M_k g."""
+
+
+def simulate(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None, speed,
+             axle_positions=None, axle_masses=None, model="mass", n_modes=3, damping=0.0,
+             steps_per_period=DEFAULT_STEPS_PER_PERIOD, tail_periods=0.0,
+             suspension_stiffness=None, suspension_damping=0.0, gravity=GRAVITY,
+             keep_axle_histories=True, workers=None):
+    """Time history of one passage of a train (paper Eq. 1-22; oscillator: Yang et al. 2000).
+
+    EI [N m^2], rhoA [kg/m], span l [m], speed v [m/s]; model "mass" (Eq. 9-18, eta = 1), "force"
+    (eta = 0; solved exactly per mode, see _kernel.run_force) or "oscillator" (sprung body M_k on
+    suspension_stiffness K_s [N/m] and suspension_damping c_s [N s/m], scalars or one per axle,
+    over a massless wheel in permanent contact); n_modes n in 1..50 (paper: 3); damping = modal
+    damping ratio zeta [-] of every beam mode; steps_per_period = steps per period of the highest
+    mode (default DEFAULT_STEPS_PER_PERIOD; RK4 models: raised on long passages, see
+    _rk4_steps_per_period); tail_periods = free vibration appended after the last exit, in
+    periods T_1 of the bare beam (not part of DAF); gravity [m/s^2].  keep_axle_histories=False
+    skips the (N, nt) contact_force/body_disp arrays (returned with shape (0, nt)); ``workers``
+    is accepted for symmetry with :func:`sweep` (one passage runs in the calling thread).
+    {train}
+
+    Returns SimulationResult (positive DOWN; see the module contract).  DAF = w_max / W_stat,
+    W_stat = M_max g l^3/(48 EI) of the heaviest axle (paper Sec. 4 for equal axles).
+    """
+    s = _setup(EI, rhoA, span, n_axles, spacing, axle_mass, axle_positions, axle_masses, model,
+               n_modes, damping, steps_per_period, suspension_stiffness, suspension_damping,
+               gravity)
+    v = _pos("speed", speed)
+    if workers is not None:
+        _int_range("workers", workers, 1)
+    keep = bool(keep_axle_histories)
+    tail = _nonneg("tail_periods", tail_periods) * 2.0 * math.pi / float(s.omega[0])
+    s.check_steps(v, tail)
+    h = s.h_target(v)
+    _, _, ns, _, _, _ = _k.pieces(s.x, s.span, v, h, tail)
+    nt = int(ns.sum()) + 1
+    t = np.empty(nt)
+    w = np.empty(nt)
+    a = np.empty(nt)
+    na = s.N if keep else 0
+    p = np.full((na, nt), np.nan)
+    z = np.full((na, nt), np.nan)
+    wmax, amax, cmin = _one(s, v, h, tail, True, keep, t, w, a, p if keep else _D2,
+                            z if keep else _D2)
+    if keep and s.code == _k.MODEL_FORCE:
+        # constant forces M_k g while on the span [x_k / v, (x_k + l) / v] (kernel's tolerance)
+        eps = 1e-10 * s.passage_time(v)
+        on = (t[None, :] >= s.x[:, None] / v - eps) & (t[None, :] <= (s.x[:, None] + s.span) / v
+                                                       + eps)
+        p[on] = np.broadcast_to(s.masses[:, None] * s.g, p.shape)[on]
+        z[on] = 0.0
+    ws = s.w_stat
+    for arr in (t, w, a, p, z):
+        arr.setflags(write=False)
+    wn = w / ws
+    wn.setflags(write=False)
+    return SimulationResult(
+        t=t, w_mid=w, w_n=wn, acc_mid=a, contact_force=p, body_disp=z, daf=float(wmax / ws),
+        acc_max=float(amax), contact_min=float(cmin), t_forced_end=s.passage_time(v), w_stat=ws,
+        speed=v, model=s.model, n_modes=s.n, steps_per_period=s.spp, w_max=float(wmax),
+    )
+
+
+def _run_speeds(s, flat, workers=None):
     """(w_max, acc_max, contact_min) for the 1-D speeds ``flat``: the GIL-free kernel, one call
     per speed, on interleaved subsets of the speeds, one per thread (in this thread if one)."""
-    h = s.h_target()
     nv = flat.size
     wmax = np.empty(nv)
     amax = np.empty(nv)
     cmin = np.empty(nv)
-    nth = min(_n_threads(), nv)
-    d1 = np.empty(1)
-    d2 = np.empty((1, 1))
+    nth = _workers(workers, nv)
 
     def part(j):
         for i in range(j, nv, nth):
-            wmax[i], amax[i], cmin[i], _ = _k.run(
-                s.code, s.n, s.N, s.span, s.rhoA, s.omega, s.zeta, s.mass, s.g, float(flat[i]),
-                s.spacing, s.ks, s.cs, h, 0.0, False, d1, d1, d1, d2, d2)
+            v = float(flat[i])
+            wmax[i], amax[i], cmin[i] = _one(s, v, s.h_target(v))
 
-    if nth == 1:
-        part(0)
-    else:
-        for f in [_pool().submit(part, j) for j in range(nth)]:
-            f.result()
+    _parallel(part, nv, nth)
     return wmax, amax, cmin
 
 
-def _sweep_setup(s, speeds):
+def _sweep_setup(s, speeds, workers=None):
     arr = _speeds_array(speeds)
     s.check_steps(float(arr.min()))
     flat = np.ascontiguousarray(arr.ravel())
-    wmax, amax, cmin = _run_speeds(s, flat)
+    wmax, amax, cmin = _run_speeds(s, flat, workers)
     return arr, wmax.reshape(arr.shape), amax.reshape(arr.shape), cmin.reshape(arr.shape)
 
 
-def sweep(*, EI, rhoA, span, n_axles, spacing, axle_mass, speeds, model="mass", n_modes=3,
-          damping=0.0, steps_per_period=DEFAULT_STEPS_PER_PERIOD, suspension_stiffness=None,
-          suspension_damping=0.0, gravity=GRAVITY):
-    """DAF, peak midspan acceleration and minimum contact force for many speeds (batched).
+def sweep(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None, speeds,
+          axle_positions=None, axle_masses=None, model="mass", n_modes=3, damping=0.0,
+          steps_per_period=DEFAULT_STEPS_PER_PERIOD, suspension_stiffness=None,
+          suspension_damping=0.0, gravity=GRAVITY, workers=None):
+    """DAF, peak midspan deflection/acceleration and minimum contact force for many speeds.
 
     Same physical arguments and units as :func:`simulate` (paper Eq. 1-22); ``speeds`` [m/s] is an
-    array of any shape.  Speeds run in parallel (GIL-free kernel, one thread per core).  Returns
-    SweepResult with arrays of the shape of ``speeds``: daf [-] (Sec. 4 definition), acc_max [m/s^2] (max |acc_mid| over the
-    forced phase, at RK4 nodes), contact_min [N] (min over masses on the span and nodes).
+    array of any shape.  Speeds run in parallel (GIL-free kernel): ``workers`` None = one thread
+    per available core, 1 = in the calling thread, n = at most n threads (a pool is made per
+    call; nothing is shared between calls).
+    {train}
+
+    Returns SweepResult with arrays of the shape of ``speeds``: daf = w_max / w_stat [-], w_max
+    [m], acc_max [m/s^2] (max |acc_mid| over the forced phase), contact_min [N] (min over axles on
+    the span and nodes); w_stat of the heaviest axle.
     """
-    s = _setup(EI, rhoA, span, n_axles, spacing, axle_mass, model, n_modes, damping,
-               steps_per_period, suspension_stiffness, suspension_damping, gravity)
-    arr, wmax, amax, cmin = _sweep_setup(s, speeds)
+    s = _setup(EI, rhoA, span, n_axles, spacing, axle_mass, axle_positions, axle_masses, model,
+               n_modes, damping, steps_per_period, suspension_stiffness, suspension_damping,
+               gravity)
+    arr, wmax, amax, cmin = _sweep_setup(s, speeds, workers)
     return SweepResult(speeds=arr.copy(), daf=wmax / s.w_stat, acc_max=amax, contact_min=cmin,
-                       w_stat=s.w_stat, model=s.model, n_modes=s.n, steps_per_period=s.spp)
+                       w_stat=s.w_stat, model=s.model, n_modes=s.n, steps_per_period=s.spp,
+                       w_max=wmax)
 
 
-def daf_spectrum(*, EI, rhoA, span, n_axles, spacing, axle_mass, speeds, model="mass", n_modes=3,
-                 damping=0.0, steps_per_period=DEFAULT_STEPS_PER_PERIOD, suspension_stiffness=None,
-                 suspension_damping=0.0, gravity=GRAVITY):
+def daf_spectrum(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None, speeds,
+                 axle_positions=None, axle_masses=None, model="mass", n_modes=3, damping=0.0,
+                 steps_per_period=DEFAULT_STEPS_PER_PERIOD, suspension_stiffness=None,
+                 suspension_damping=0.0, gravity=GRAVITY, workers=None):
     """DAF = max_t W(l/2,t)/W_stat over the forced phase for each speed (paper Sec. 4, Fig. 2-3).
 
-    Units and arguments as :func:`sweep`; returns an ndarray of the shape of ``speeds``.
+    Units and arguments (train forms, ``workers``) as :func:`sweep`; returns an ndarray of the
+    shape of ``speeds``.
     """
     return sweep(EI=EI, rhoA=rhoA, span=span, n_axles=n_axles, spacing=spacing,
-                 axle_mass=axle_mass, speeds=speeds, model=model, n_modes=n_modes,
-                 damping=damping, steps_per_period=steps_per_period,
-                 suspension_stiffness=suspension_stiffness,
-                 suspension_damping=suspension_damping, gravity=gravity).daf
+                 axle_mass=axle_mass, axle_positions=axle_positions, axle_masses=axle_masses,
+                 speeds=speeds, model=model, n_modes=n_modes, damping=damping,
+                 steps_per_period=steps_per_period, suspension_stiffness=suspension_stiffness,
+                 suspension_damping=suspension_damping, gravity=gravity, workers=workers).daf
+
+
+def estimate_work(EI, rhoA, span, axle_positions, speeds, n_modes=3,
+                  steps_per_period=DEFAULT_STEPS_PER_PERIOD, model="mass", *,
+                  suspension_stiffness=None, axle_masses=1.0, tail_periods=0.0):
+    """Cost of simulating ``speeds`` before running it: WorkEstimate(steps, axle_steps,
+    history_bytes).  Cheap (no kernel call): O(N + number of speeds).
+
+    Same units as :func:`simulate` (EI N m^2, rhoA kg/m, span m, axle_positions m, speeds m/s).
+    steps = sum over speeds of (passage time + tail) / h + 2N + 2 (h the step the solver will use,
+    including the RK4 refinement of long passages); axle_steps = steps weighted by the mean number
+    of axles on the span (sum of x-intervals: N l / (x_(N-1) + l)); history_bytes = 8 * nt * (4 +
+    2 N) for one :func:`simulate` at the slowest speed (t, w_mid, w_n, acc_mid and the (N, nt)
+    contact_force and body_disp).  axle_masses and suspension_stiffness only matter for the
+    oscillator model's step (its suspension frequency); raises ValueError on bad input like
+    :func:`simulate`.  Use it to refuse a run (e.g. steps > MAX_STEPS per speed, or too much
+    memory) before starting it.
+    """
+    s = _setup(EI, rhoA, span, None, None, None, axle_positions, axle_masses, model, n_modes,
+               0.0, steps_per_period, suspension_stiffness, 0.0, GRAVITY)
+    arr = _speeds_array(speeds).ravel()
+    tail = _nonneg("tail_periods", tail_periods) * 2.0 * math.pi / float(s.omega[0])
+    steps = [s.steps(float(v), tail) for v in arr]
+    total = int(math.ceil(sum(steps)))
+    on_span = s.N * s.span / (s.length + s.span)
+    nt_max = int(math.ceil(max(steps)))
+    return WorkEstimate(steps=total, axle_steps=int(math.ceil(total * on_span)),
+                        history_bytes=8 * nt_max * (4 + 2 * s.N))
+
+
+simulate.__doc__ = simulate.__doc__.replace("{train}", _TRAIN_DOC.strip())
+sweep.__doc__ = sweep.__doc__.replace("{train}", _TRAIN_DOC.strip())
 
 
 def _brent_min(f, a, b, xatol, maxiter=200):
@@ -446,10 +660,11 @@ def _brent_min(f, a, b, xatol, maxiter=200):
     return x
 
 
-def find_resonance(*, EI, rhoA, span, n_axles, spacing, axle_mass, v_min, v_max, model="mass",
-                   n_modes=3, damping=0.0, rtol=1e-3, steps_per_period=DEFAULT_STEPS_PER_PERIOD,
-                   n_grid=None, n_candidates=2, candidate_ratio=0.8, suspension_stiffness=None,
-                   suspension_damping=0.0, gravity=GRAVITY):
+def find_resonance(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None, v_min, v_max,
+                   axle_positions=None, axle_masses=None, model="mass", n_modes=3, damping=0.0,
+                   rtol=1e-3, steps_per_period=DEFAULT_STEPS_PER_PERIOD, n_grid=None,
+                   n_candidates=2, candidate_ratio=0.8, suspension_stiffness=None,
+                   suspension_damping=0.0, gravity=GRAVITY, workers=None):
     """Speed of maximum DAF in [v_min, v_max] (m/s) to relative tolerance ``rtol`` in speed.
 
     Paper Sec. 3-4 (resonance read off the DAF spectrum, Table 1).  Algorithm: a geometric coarse
@@ -464,11 +679,16 @@ def find_resonance(*, EI, rhoA, span, n_axles, spacing, axle_mass, v_min, v_max,
     the highest DAF wins, so a narrow peak missed by the coarse sampling cannot lock the search
     onto a lower local peak.  The coarse grid runs batched (parallel).
 
+    Train forms and ``workers`` as :func:`sweep` (workers bounds the coarse-grid threads and the
+    concurrent candidates).  For an irregular train the grid step uses the mean axle spacing
+    x_(N-1) / (N - 1) as l_m.
+
     Returns ResonanceResult(speed [m/s], daf [-], grid_speeds, grid_daf (every evaluation),
     coarse_speeds, coarse_daf, n_evaluations).
     """
-    s = _setup(EI, rhoA, span, n_axles, spacing, axle_mass, model, n_modes, damping,
-               steps_per_period, suspension_stiffness, suspension_damping, gravity)
+    s = _setup(EI, rhoA, span, n_axles, spacing, axle_mass, axle_positions, axle_masses, model,
+               n_modes, damping, steps_per_period, suspension_stiffness, suspension_damping,
+               gravity)
     v_min = _pos("v_min", v_min)
     v_max = _pos("v_max", v_max)
     if not v_max > v_min:
@@ -478,7 +698,8 @@ def find_resonance(*, EI, rhoA, span, n_axles, spacing, axle_mass, v_min, v_max,
         raise ValueError(f"rtol must be < 0.5, got {rtol!r}")
     n_candidates = _int_range("n_candidates", n_candidates, 1)
     if n_grid is None:
-        dlog = min(0.03, 0.5 / (s.N + s.span / s.spacing))
+        lm = s.length / (s.N - 1) if s.N > 1 else 1.0
+        dlog = min(0.03, 0.5 / (s.N + s.span / lm))
         n_grid = max(9, int(math.ceil(math.log(v_max / v_min) / dlog)) + 1)
     n_grid = _int_range("n_grid", n_grid, 3)
     s.check_steps(v_min)
@@ -487,7 +708,7 @@ def find_resonance(*, EI, rhoA, span, n_axles, spacing, axle_mass, v_min, v_max,
 
     # coarse grid at half the time steps: it only has to rank the grid points
     vc = np.geomspace(v_min, v_max, n_grid)
-    dc = _run_speeds(s_coarse, vc)[0] / s.w_stat
+    dc = _run_speeds(s_coarse, vc, workers)[0] / s.w_stat
     # local maxima of the coarse grid (ends included), best first
     idx = [i for i in range(n_grid)
            if (i == 0 or dc[i] >= dc[i - 1]) and (i == n_grid - 1 or dc[i] >= dc[i + 1])]
@@ -498,14 +719,10 @@ def find_resonance(*, EI, rhoA, span, n_axles, spacing, axle_mass, v_min, v_max,
     def refine(bracket):
         """Brent's bounded maximisation of the full-accuracy DAF on one bracket."""
         lo, hi = bracket
-        h = s.h_target()
-        d1 = np.empty(1)
-        d2 = np.empty((1, 1))
         seen = []
 
         def neg_daf(v):
-            wm = _k.run(s.code, s.n, s.N, s.span, s.rhoA, s.omega, s.zeta, s.mass, s.g, float(v),
-                        s.spacing, s.ks, s.cs, h, 0.0, False, d1, d1, d1, d2, d2)[0]
+            wm = _one(s, float(v), s.h_target(float(v)))[0]
             seen.append((float(v), float(wm / s.w_stat)))
             return -seen[-1][1]
 
@@ -513,8 +730,10 @@ def find_resonance(*, EI, rhoA, span, n_axles, spacing, axle_mass, v_min, v_max,
         return seen
 
     # one candidate per thread; each evaluation is a single GIL-free kernel call
-    if len(brackets) > 1 and _n_threads() > 1:
-        evaluations = list(_pool().map(refine, brackets))
+    nth = _workers(workers, len(brackets))
+    if nth > 1:
+        with ThreadPoolExecutor(max_workers=nth, thread_name_prefix="solver") as pool:
+            evaluations = list(pool.map(refine, brackets))
     else:
         evaluations = [refine(br) for br in brackets]
     best_v, best_d = None, -np.inf
