@@ -600,3 +600,13 @@ def run_force(n, x, span, rhoA, omega, zeta, mass, g, speed, h_target, tail_time
                 al[i] = a0 * ch[i] - b0 * sh[i]
                 be[i] = b0 * ch[i] + a0 * sh[i]
     return w_max, acc_max, w_max_nodes
+
+
+@njit(cache=True)
+def n_nodes(x, span, speed, h_target, tail_time):
+    """Number of history nodes of a passage (what ``run``/``run_force`` fill when storing)."""
+    ns = pieces(x, span, speed, h_target, tail_time)[2]
+    total = 1
+    for p in range(ns.shape[0]):
+        total += ns[p]
+    return total

@@ -476,8 +476,7 @@ def simulate(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None, spee
     tail = _nonneg("tail_periods", tail_periods) * 2.0 * math.pi / float(s.omega[0])
     s.check_steps(v, tail)
     h = s.h_target(v)
-    _, _, ns, _, _, _ = _k.pieces(s.x, s.span, v, h, tail)
-    nt = int(ns.sum()) + 1
+    nt = int(_k.n_nodes(s.x, s.span, v, h, tail))
     t = np.empty(nt)
     w = np.empty(nt)
     a = np.empty(nt)
