@@ -251,6 +251,39 @@ def _hermite_max(w0, d0, w1, d1, h):
     return best
 
 
+@njit(cache=True, nogil=True, error_model='numpy', boundscheck=False)
+def _quartic_peak(f):
+    """|extremum| of the quartic through 5 equispaced samples f[0..4] near the middle one.
+
+    Used for the peak of the midspan acceleration between RK4 nodes (no jerk is available there):
+    for a sinusoid sampled at 24 points per period the error is ~1e-5 of its amplitude, against
+    ~1e-2 for the largest node value.  Newton on p'(s) = 0 from the parabola's vertex, |s| <= 1.
+    """
+    sg = 1.0 if f[2] >= 0.0 else -1.0
+    fm2 = sg * f[0]
+    fm1 = sg * f[1]
+    f0 = sg * f[2]
+    f1 = sg * f[3]
+    f2 = sg * f[4]
+    d1 = (fm2 - 8.0 * fm1 + 8.0 * f1 - f2) / 12.0
+    d2 = (-fm2 + 16.0 * fm1 - 30.0 * f0 + 16.0 * f1 - f2) / 12.0
+    d3 = (-fm2 + 2.0 * fm1 - 2.0 * f1 + f2) / 2.0
+    d4 = fm2 - 4.0 * fm1 + 6.0 * f0 - 4.0 * f1 + f2
+    if d2 >= 0.0:
+        return f0  # not a maximum of the interpolant
+    x = -d1 / d2
+    for _ in range(4):
+        x = min(1.0, max(-1.0, x))
+        dp = d1 + x * (d2 + x * (0.5 * d3 + x * d4 / 6.0))
+        ddp = d2 + x * (d3 + 0.5 * x * d4)
+        if ddp >= 0.0:
+            break
+        x -= dp / ddp
+    x = min(1.0, max(-1.0, x))
+    val = f0 + x * (d1 + x * (0.5 * d2 + x * (d3 / 6.0 + x * d4 / 24.0)))
+    return max(val, f0)
+
+
 @njit(cache=True, nogil=True, error_model='numpy', boundscheck=False, fastmath=True)
 def run(model, n, x, span, rhoA, omega, zeta, mass, g, speed, ks, cs,
         h_target, tail_time, store, keep_axles, t_out, w_out, a_out, p_out, z_out):
@@ -313,10 +346,13 @@ def run(model, n, x, span, rhoA, omega, zeta, mass, g, speed, ks, cs,
     w_prev = 0.0
     d_prev = 0.0
     h_prev = 0.0
+    abuf = np.zeros(5)  # last midspan accelerations of this piece (equal steps)
+    nbuf = 0
     node = 0
     for p in range(n_p):
         klo = klo_a[p]
         khi = khi_a[p]
+        nbuf = 0
         kzh = khi if model == MODEL_OSC else klo - 1  # body states only for oscillators
         forced = p < n_forced
         nst = ns[p]
@@ -353,6 +389,15 @@ def run(model, n, x, span, rhoA, omega, zeta, mass, g, speed, ks, cs,
                         w_max = wm
                     if abs(am) > acc_max:
                         acc_max = abs(am)
+                for e in range(4):
+                    abuf[e] = abuf[e + 1]
+                abuf[4] = am
+                nbuf += 1
+                if (nbuf >= 5 and abs(abuf[2]) >= abs(abuf[1]) and abs(abuf[2]) >= abs(abuf[3])
+                        and abs(abuf[2]) > 0.5 * acc_max):
+                    ap = _quartic_peak(abuf)
+                    if ap > acc_max:
+                        acc_max = ap
                 for k in range(klo, khi + 1):
                     if P[k] < c_min:
                         c_min = P[k]

@@ -63,7 +63,7 @@ __all__ = [
 DEFAULT_STEPS_PER_PERIOD = 24
 #: RK4 models: passages longer than this many periods of the highest mode get proportionally
 #: more steps per period (4th-order rule, see _rk4_steps_per_period).
-RK4_REF_PERIODS = 400.0
+RK4_REF_PERIODS = 40.0
 #: Cap on the number of RK4 steps of one passage (forced phase + tail); above it ValueError.
 MAX_STEPS = 5_000_000
 #: Standard gravity, m/s^2 (DAF, w_n are independent of it; contact forces scale with it).
@@ -324,11 +324,13 @@ class _Setup:
 def _rk4_steps_per_period(spp, omega_top, t_pass):
     """RK4 steps per period actually used for a passage of duration t_pass (s).
 
-    The RK4 phase error per period is ~ (2 pi / spp)^4 / 120 rad; accumulated over the passage's
-    n_p = t_pass omega_top / 2 pi periods it shifts a resonant build-up.  The DAF error measured
-    at spp = 24 stays < 6e-5 up to n_p ~ RK4_REF_PERIODS periods of the top mode (Table 1 trains);
-    beyond that the step is scaled to keep n_p / spp^4 constant (4th-order error):
-    spp_eff = spp * max(1, n_p / RK4_REF_PERIODS)^(1/4).
+    The RK4 phase error per period is ~ (2 pi / spp)^5 spp / 120 rad; accumulated over the
+    passage's n_p = t_pass omega_top / (2 pi) periods of the top mode it detunes a resonant
+    build-up, so the DAF error grows with n_p.  Measured at spp = 24 against 4x the steps (3
+    modes, moving masses): 5.9e-4 for N = 50, l_m = 0.41 l (n_p ~ 580), 1.7e-4 for HSLM-A1 on a
+    20 m, 5 Hz span (n_p ~ 170).  Keeping n_p / spp^4 at most RK4_REF_PERIODS / 24^4 gives
+    spp_eff = spp * max(1, n_p / RK4_REF_PERIODS)^(1/4): measured DAF error then <= 6e-5 on both
+    (tests/test_solver_convergence.py).  The moving-force model is exact and does not use this.
     """
     n_p = t_pass * omega_top / (2.0 * math.pi)
     if n_p <= RK4_REF_PERIODS:
