@@ -64,8 +64,15 @@ def reference_solve_ivp(*, n_axles, spacing, mass, speed, n_modes=3, rtol=1e-8):
 
     wstat = mass * G * L**3 / (48 * EI)
     scale = wstat / A
-    sol = solve_ivp(rhs, (0.0, t_end), np.zeros(2 * n), method="DOP853", rtol=rtol,
-                    atol=1e-10 * scale, dense_output=True)
+    sol = solve_ivp(
+        rhs,
+        (0.0, t_end),
+        np.zeros(2 * n),
+        method="DOP853",
+        rtol=rtol,
+        atol=1e-10 * scale,
+        dense_output=True,
+    )
     wmid = A * np.sin(kk * L / 2)
 
     def wn(t):
@@ -75,8 +82,9 @@ def reference_solve_ivp(*, n_axles, spacing, mass, speed, n_modes=3, rtol=1e-8):
     vals = wn(tt)
     i = int(np.argmax(vals))
     lo, hi = tt[max(i - 1, 0)], tt[min(i + 1, tt.size - 1)]
-    r = minimize_scalar(lambda s: -wn(s), bounds=(lo, hi), method="bounded",
-                        options={"xatol": 1e-13 * t_end})
+    r = minimize_scalar(
+        lambda s: -wn(s), bounds=(lo, hi), method="bounded", options={"xatol": 1e-13 * t_end}
+    )
     return max(vals[i], -r.fun), sol.nfev
 
 
@@ -103,8 +111,9 @@ def cold_compile():
     root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
     with tempfile.TemporaryDirectory() as d:
         env = dict(os.environ, NUMBA_CACHE_DIR=d, PYTHONPATH=root)
-        out = subprocess.run([sys.executable, "-c", COLD], env=env, capture_output=True,
-                             text=True, timeout=600)
+        out = subprocess.run(
+            [sys.executable, "-c", COLD], env=env, capture_output=True, text=True, timeout=600
+        )
     return out.stdout.strip() or out.stderr.strip()[-300:]
 
 
@@ -126,9 +135,11 @@ def main():
     v = 0.825 * vp_of(ratio)  # near the moving-mass primary resonance
     import numba
 
-    print(f"numba {numba.__version__}, {numba.get_num_threads()} threads, {os.cpu_count()} cpus; "
-          f"import {T_IMPORT:.2f} s; default steps_per_period = "
-          f"{solver.DEFAULT_STEPS_PER_PERIOD}")
+    print(
+        f"numba {numba.__version__}, {numba.get_num_threads()} threads, {os.cpu_count()} cpus; "
+        f"import {T_IMPORT:.2f} s; default steps_per_period = "
+        f"{solver.DEFAULT_STEPS_PER_PERIOD}"
+    )
     print(f"cold compile (empty NUMBA_CACHE_DIR, subprocess): {cold_compile()}")
 
     t = time.perf_counter()
@@ -140,56 +151,86 @@ def main():
     t = time.perf_counter()
     simulate(**kw, speed=v, model="oscillator", suspension_stiffness=4 * M * OMEGA1**2)
     t_c3 = time.perf_counter() - t
-    print(f"first call in this process (numba cache load): simulate {t_c1:.2f} s, "
-          f"sweep {t_c2:.2f} s, oscillator simulate {t_c3:.2f} s")
+    print(
+        f"first call in this process (numba cache load): simulate {t_c1:.2f} s, "
+        f"sweep {t_c2:.2f} s, oscillator simulate {t_c3:.2f} s"
+    )
 
     t_sim, r = median_of(lambda: simulate(**kw, speed=v))
     t_sw, _ = median_of(lambda: sweep(**kw, speeds=np.array([v])))
     ref = simulate(**kw, speed=v, steps_per_period=512).daf
-    print(f"single simulation N={N}, 3 modes, l_m=0.3 l, beta={beta}, v/v_p=0.825: "
-          f"{t_sim * 1e3:.3f} ms (median; simulate, full history, {r.t.size} nodes), "
-          f"{t_sw * 1e3:.3f} ms (sweep of 1 speed, scalars only)")
-    print(f"  DAF = {r.daf:.7f}; converged (steps_per_period=512) = {ref:.7f}; "
-          f"rel. diff = {abs(r.daf / ref - 1):.1e}; halved step: "
-          f"{simulate(**kw, speed=v, steps_per_period=2 * r.steps_per_period).daf:.7f}")
+    print(
+        f"single simulation N={N}, 3 modes, l_m=0.3 l, beta={beta}, v/v_p=0.825: "
+        f"{t_sim * 1e3:.3f} ms (median; simulate, full history, {r.t.size} nodes), "
+        f"{t_sw * 1e3:.3f} ms (sweep of 1 speed, scalars only)"
+    )
+    print(
+        f"  DAF = {r.daf:.7f}; converged (steps_per_period=512) = {ref:.7f}; "
+        f"rel. diff = {abs(r.daf / ref - 1):.1e}; halved step: "
+        f"{simulate(**kw, speed=v, steps_per_period=2 * r.steps_per_period).daf:.7f}"
+    )
 
     t = time.perf_counter()
     d_ivp, nfev = reference_solve_ivp(n_axles=N, spacing=lm, mass=M, speed=v)
     t_ivp = time.perf_counter() - t
-    print(f"solve_ivp DOP853 rtol=1e-8 reference: {t_ivp:.3f} s ({nfev} RHS calls), "
-          f"DAF = {d_ivp:.7f}; |DAF_numba - DAF_ivp| = {abs(r.daf - d_ivp):.1e} "
-          f"(rel {abs(r.daf / d_ivp - 1):.1e})")
+    print(
+        f"solve_ivp DOP853 rtol=1e-8 reference: {t_ivp:.3f} s ({nfev} RHS calls), "
+        f"DAF = {d_ivp:.7f}; |DAF_numba - DAF_ivp| = {abs(r.daf - d_ivp):.1e} "
+        f"(rel {abs(r.daf / d_ivp - 1):.1e})"
+    )
     print(f"speed-up vs solve_ivp: {t_ivp / t_sim:.0f}x (simulate), {t_ivp / t_sw:.0f}x (sweep)")
 
     # Workload P1: nine Table 1 cases, each primary peak to 0.001 in v/v_p
-    cases = [(15, 0.3, 0.10, 0.884), (15, 0.3, 0.15, 0.831), (15, 0.3, 0.20, 0.785),
-             (15, 0.6, 0.10, 0.921), (15, 0.6, 0.15, 0.889), (15, 0.6, 0.20, 0.851),
-             (25, 0.3, 0.10, 0.874), (25, 0.3, 0.15, 0.824), (25, 0.3, 0.20, 0.775)]
+    cases = [
+        (15, 0.3, 0.10, 0.884),
+        (15, 0.3, 0.15, 0.831),
+        (15, 0.3, 0.20, 0.785),
+        (15, 0.6, 0.10, 0.921),
+        (15, 0.6, 0.15, 0.889),
+        (15, 0.6, 0.20, 0.851),
+        (25, 0.3, 0.10, 0.874),
+        (25, 0.3, 0.15, 0.824),
+        (25, 0.3, 0.20, 0.775),
+    ]
+
     def p1():
         rows = []
         n_eval = 0
         for n_ax, rr, b, ap in cases:
             vp = vp_of(rr)
-            res = find_resonance(EI=EI, rhoA=RHOA, span=L, n_axles=n_ax, spacing=rr * L,
-                                 axle_mass=b * RHOA * L, v_min=0.6 * vp, v_max=1.1 * vp,
-                                 rtol=1e-3)
+            res = find_resonance(
+                EI=EI,
+                rhoA=RHOA,
+                span=L,
+                n_axles=n_ax,
+                spacing=rr * L,
+                axle_mass=b * RHOA * L,
+                v_min=0.6 * vp,
+                v_max=1.1 * vp,
+                rtol=1e-3,
+            )
             rows.append((n_ax, rr, b, ap, res.speed / vp, res.daf))
             n_eval += res.n_evaluations
         return rows, n_eval
 
     t_p1, (rows, n_eval) = median_of(p1, repeat=5, number=1)
-    print(f"P1 (nine Table 1 peaks, rtol 1e-3 in speed): {t_p1:.3f} s (median of 5), "
-          f"{n_eval} simulations")
+    print(
+        f"P1 (nine Table 1 peaks, rtol 1e-3 in speed): {t_p1:.3f} s (median of 5), "
+        f"{n_eval} simulations"
+    )
     print("   N  l_m/l  beta  alpha_paper  alpha_here   diff    DAF")
     for n_ax, rr, b, ap, a, d in rows:
         print(f"  {n_ax:2d}  {rr:4.1f}  {b:5.2f}  {ap:10.3f}  {a:10.4f}  {a - ap:+.4f}  {d:.4f}")
 
     # Phase 2: one N = 15, 3-mode oscillator simulation beside the moving-mass one
     ks = (2.0 * OMEGA1) ** 2 * M  # Omega = sqrt(K_s/M)/omega_1 = 2
-    t_osc, ro = median_of(lambda: simulate(**kw, speed=v, model="oscillator",
-                                         suspension_stiffness=ks))
-    print(f"oscillator N={N}, 3 modes, Omega=2: {t_osc * 1e3:.3f} ms "
-          f"({t_osc / t_sim:.2f}x the moving-mass simulate), DAF = {ro.daf:.5f}")
+    t_osc, ro = median_of(
+        lambda: simulate(**kw, speed=v, model="oscillator", suspension_stiffness=ks)
+    )
+    print(
+        f"oscillator N={N}, 3 modes, Omega=2: {t_osc * 1e3:.3f} ms "
+        f"({t_osc / t_sim:.2f}x the moving-mass simulate), DAF = {ro.daf:.5f}"
+    )
 
 
 if __name__ == "__main__":

@@ -88,11 +88,41 @@ def pieces(x, span, speed, h_target, tail_time):
     return t_a, t_b, ns, klo, khi, n_forced
 
 
-@njit(cache=True, nogil=True, inline='always', error_model='numpy', boundscheck=False,
-      fastmath=True)
-def _rhs(model, eta, sb, cb, cl, sl, klo, khi, n, q, qd, z, zd, qdd, zdd, P,
-         amp, kk, omega2, damp, mass, g, speed, ks, cs,
-         phi, G, rr, Gn, refactor):
+@njit(
+    cache=True, nogil=True, inline="always", error_model="numpy", boundscheck=False, fastmath=True
+)
+def _rhs(
+    model,
+    eta,
+    sb,
+    cb,
+    cl,
+    sl,
+    klo,
+    khi,
+    n,
+    q,
+    qd,
+    z,
+    zd,
+    qdd,
+    zdd,
+    P,
+    amp,
+    kk,
+    omega2,
+    damp,
+    mass,
+    g,
+    speed,
+    ks,
+    cs,
+    phi,
+    G,
+    rr,
+    Gn,
+    refactor,
+):
     """Evaluate q'' (into qdd) and body accelerations (zdd), contact forces into P[k].
 
     (sb, cb) = sin/cos(pi X_klo / l) of the first axle on the span; the others follow by the
@@ -185,8 +215,7 @@ def _rhs(model, eta, sb, cb, cl, sl, klo, khi, n, q, qd, z, zd, qdd, zdd, P,
             qdd[i] += phi[a, i] * pk
 
 
-@njit(cache=True, nogil=True, inline='always', error_model='numpy', boundscheck=False,
-      fastmath=True)
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
 def _chol(G, m):
     """Cholesky factor (lower, in place) of the SPD m x m leading block of G."""
     for a in range(m):
@@ -202,8 +231,7 @@ def _chol(G, m):
             G[b, a] = s2 / d
 
 
-@njit(cache=True, nogil=True, inline='always', error_model='numpy', boundscheck=False,
-      fastmath=True)
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
 def _chol_solve(G, m, rr):
     """Solve (L L^T) y = rr in place, L the lower factor left in G by _chol."""
     for a in range(m):
@@ -218,7 +246,7 @@ def _chol_solve(G, m, rr):
         rr[a] = sacc / G[a, a]
 
 
-@njit(cache=True, nogil=True, error_model='numpy', boundscheck=False)
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
 def _hermite_max(w0, d0, w1, d1, h):
     """Max of the cubic Hermite interpolant on one step (values w, time derivatives d)."""
     # p(s) = w0 h00 + h d0 h10 + w1 h01 + h d1 h11, s in [0, 1]
@@ -244,14 +272,18 @@ def _hermite_max(w0, d0, w1, d1, h):
         if 0.0 < s < 1.0:
             s2 = s * s
             s3 = s2 * s
-            val = (w0 * (2 * s3 - 3 * s2 + 1) + m0 * (s3 - 2 * s2 + s)
-                   + w1 * (-2 * s3 + 3 * s2) + m1 * (s3 - s2))
+            val = (
+                w0 * (2 * s3 - 3 * s2 + 1)
+                + m0 * (s3 - 2 * s2 + s)
+                + w1 * (-2 * s3 + 3 * s2)
+                + m1 * (s3 - s2)
+            )
             if val > best:
                 best = val
     return best
 
 
-@njit(cache=True, nogil=True, error_model='numpy', boundscheck=False)
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
 def _quartic_peak(f):
     """|extremum| of the quartic through 5 equispaced samples f[0..4] near the middle one.
 
@@ -284,9 +316,30 @@ def _quartic_peak(f):
     return max(val, f0)
 
 
-@njit(cache=True, nogil=True, error_model='numpy', boundscheck=False, fastmath=True)
-def run(model, n, x, span, rhoA, omega, zeta, mass, g, speed, ks, cs,
-        h_target, tail_time, store, keep_axles, t_out, w_out, a_out, p_out, z_out):
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
+def run(
+    model,
+    n,
+    x,
+    span,
+    rhoA,
+    omega,
+    zeta,
+    mass,
+    g,
+    speed,
+    ks,
+    cs,
+    h_target,
+    tail_time,
+    store,
+    keep_axles,
+    t_out,
+    w_out,
+    a_out,
+    p_out,
+    z_out,
+):
     """Integrate one passage.  Returns (w_max, acc_max, contact_min, w_max_nodes).
 
     w_max is the maximum midspan deflection over the forced phase (Hermite-refined between
@@ -365,9 +418,38 @@ def run(model, n, x, span, rhoA, omega, zeta, mass, g, speed, ks, cs,
             th = kk[0] * (speed * t - (x[klo] if klo < N else 0.0))
             sb = math.sin(th)
             cb = math.cos(th)
-            _rhs(model, eta, sb, cb, cl, sl, klo, khi, n, q, qd, z, zd, qdd, zdd, P, amp, kk,
-                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr, Gn,
-                 st == 0)
+            _rhs(
+                model,
+                eta,
+                sb,
+                cb,
+                cl,
+                sl,
+                klo,
+                khi,
+                n,
+                q,
+                qd,
+                z,
+                zd,
+                qdd,
+                zdd,
+                P,
+                amp,
+                kk,
+                omega2,
+                damp,
+                mass,
+                g,
+                speed,
+                ks,
+                cs,
+                phi,
+                G,
+                rr,
+                Gn,
+                st == 0,
+            )
             wm = 0.0
             wd = 0.0
             am = 0.0
@@ -393,8 +475,12 @@ def run(model, n, x, span, rhoA, omega, zeta, mass, g, speed, ks, cs,
                     abuf[e] = abuf[e + 1]
                 abuf[4] = am
                 nbuf += 1
-                if (nbuf >= 5 and abs(abuf[2]) >= abs(abuf[1]) and abs(abuf[2]) >= abs(abuf[3])
-                        and abs(abuf[2]) > 0.5 * acc_max):
+                if (
+                    nbuf >= 5
+                    and abs(abuf[2]) >= abs(abuf[1])
+                    and abs(abuf[2]) >= abs(abuf[3])
+                    and abs(abuf[2]) > 0.5 * acc_max
+                ):
                     ap = _quartic_peak(abuf)
                     if ap > acc_max:
                         acc_max = ap
@@ -429,9 +515,38 @@ def run(model, n, x, span, rhoA, omega, zeta, mass, g, speed, ks, cs,
                 tzd[k] = zd[k] + h2 * zdd[k]
             sb2 = sb * ch + cb * sh
             cb2 = cb * ch - sb * sh
-            _rhs(model, eta, sb2, cb2, cl, sl, klo, khi, n, tq, tv, tz, tzd, qdd, zdd, P, amp, kk,
-                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr, Gn,
-                 True)
+            _rhs(
+                model,
+                eta,
+                sb2,
+                cb2,
+                cl,
+                sl,
+                klo,
+                khi,
+                n,
+                tq,
+                tv,
+                tz,
+                tzd,
+                qdd,
+                zdd,
+                P,
+                amp,
+                kk,
+                omega2,
+                damp,
+                mass,
+                g,
+                speed,
+                ks,
+                cs,
+                phi,
+                G,
+                rr,
+                Gn,
+                True,
+            )
             for i in range(n):
                 sq[i] += 2.0 * tv[i]
                 sv[i] += 2.0 * qdd[i]
@@ -446,9 +561,38 @@ def run(model, n, x, span, rhoA, omega, zeta, mass, g, speed, ks, cs,
                 vz = tzd[k]
                 tz[k] = z[k] + h2 * vz
                 tzd[k] = zd[k] + h2 * zdd[k]
-            _rhs(model, eta, sb2, cb2, cl, sl, klo, khi, n, tq, tv, tz, tzd, qdd, zdd, P, amp, kk,
-                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr, Gn,
-                 False)
+            _rhs(
+                model,
+                eta,
+                sb2,
+                cb2,
+                cl,
+                sl,
+                klo,
+                khi,
+                n,
+                tq,
+                tv,
+                tz,
+                tzd,
+                qdd,
+                zdd,
+                P,
+                amp,
+                kk,
+                omega2,
+                damp,
+                mass,
+                g,
+                speed,
+                ks,
+                cs,
+                phi,
+                G,
+                rr,
+                Gn,
+                False,
+            )
             for i in range(n):
                 sq[i] += 2.0 * tv[i]
                 sv[i] += 2.0 * qdd[i]
@@ -465,9 +609,38 @@ def run(model, n, x, span, rhoA, omega, zeta, mass, g, speed, ks, cs,
                 tzd[k] = zd[k] + h * zdd[k]
             sb4 = sb2 * ch + cb2 * sh
             cb4 = cb2 * ch - sb2 * sh
-            _rhs(model, eta, sb4, cb4, cl, sl, klo, khi, n, tq, tv, tz, tzd, qdd, zdd, P, amp, kk,
-                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr, Gn,
-                 True)
+            _rhs(
+                model,
+                eta,
+                sb4,
+                cb4,
+                cl,
+                sl,
+                klo,
+                khi,
+                n,
+                tq,
+                tv,
+                tz,
+                tzd,
+                qdd,
+                zdd,
+                P,
+                amp,
+                kk,
+                omega2,
+                damp,
+                mass,
+                g,
+                speed,
+                ks,
+                cs,
+                phi,
+                G,
+                rr,
+                Gn,
+                True,
+            )
             h6 = h / 6.0
             for i in range(n):
                 q[i] += h6 * (sq[i] + tv[i])
@@ -478,7 +651,7 @@ def run(model, n, x, span, rhoA, omega, zeta, mass, g, speed, ks, cs,
     return w_max, acc_max, c_min, w_max_nodes
 
 
-@njit(cache=True, nogil=True, error_model='numpy', boundscheck=False)
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
 def _phi1(zc):
     """(e^z - 1) / z for complex z, with its Taylor series near 0 (no cancellation)."""
     if abs(zc) < 1e-3:
@@ -486,7 +659,7 @@ def _phi1(zc):
     return (np.exp(zc) - 1.0) / zc
 
 
-@njit(cache=True, nogil=True, error_model='numpy', boundscheck=False)
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
 def _mode_step(om, zeta, Om, h):
     """Exact one-step maps of q'' + 2 zeta om q' + om^2 q = a sin(Om tau) + b cos(Om tau).
 
@@ -517,9 +690,10 @@ def _mode_step(om, zeta, Om, h):
     return F11, F12, F21, F22, Q.imag, Q.real, Qd.imag, Qd.real
 
 
-@njit(cache=True, nogil=True, error_model='numpy', boundscheck=False)
-def run_force(n, x, span, rhoA, omega, zeta, mass, g, speed, h_target, tail_time, store,
-              t_out, w_out, a_out):
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
+def run_force(
+    n, x, span, rhoA, omega, zeta, mass, g, speed, h_target, tail_time, store, t_out, w_out, a_out
+):
     """Moving forces, exact per mode.  Returns (w_max, acc_max, w_max_nodes).
 
     Between two events the modal load of mode i is sum_k M_k g w_i(v t - x_k) = alpha sin(Om_i t)

@@ -210,8 +210,9 @@ def _per_axle(name, value, N, positive):
     if arr.ndim == 0:
         arr = np.full(N, float(arr))
     elif arr.ndim != 1 or arr.size != N:
-        raise ValueError(f"{name} must be a scalar or have one value per axle ({N}), "
-                         f"got shape {arr.shape}")
+        raise ValueError(
+            f"{name} must be a scalar or have one value per axle ({N}), got shape {arr.shape}"
+        )
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{name} must be finite")
     if positive and np.any(arr <= 0.0):
@@ -232,8 +233,10 @@ def _axles(n_axles, spacing, axle_mass, axle_positions, axle_masses):
     new = (axle_positions, axle_masses)
     if any(v is not None for v in new):
         if n_axles is not None or axle_mass is not None or spacing is not None:
-            raise ValueError("give the train either as axle_positions/axle_masses or as "
-                             "n_axles/spacing/axle_mass, not both")
+            raise ValueError(
+                "give the train either as axle_positions/axle_masses or as "
+                "n_axles/spacing/axle_mass, not both"
+            )
         if axle_positions is None:
             raise ValueError("axle_positions is required with axle_masses")
         if axle_masses is None:
@@ -248,15 +251,18 @@ def _axles(n_axles, spacing, axle_mass, axle_positions, axle_masses):
             raise ValueError("axle_positions must be finite (m)")
         if x.size > 1 and not np.all(np.diff(x) > 0.0):
             i = int(np.flatnonzero(np.diff(x) <= 0.0)[0])
-            raise ValueError(f"axle_positions must be strictly increasing (from the leading "
-                             f"axle backwards); axle {i + 1} at {x[i + 1]!r} m follows {x[i]!r} m")
+            raise ValueError(
+                f"axle_positions must be strictly increasing (from the leading "
+                f"axle backwards); axle {i + 1} at {x[i + 1]!r} m follows {x[i]!r} m"
+            )
         if x[0] != 0.0:
             x = x - x[0]
         m = _per_axle("axle_masses", axle_masses, x.size, positive=True)
         return np.ascontiguousarray(x), m
     if n_axles is None and axle_mass is None and spacing is None:
-        raise ValueError("give the train: axle_positions and axle_masses (or n_axles, spacing "
-                         "and axle_mass)")
+        raise ValueError(
+            "give the train: axle_positions and axle_masses (or n_axles, spacing and axle_mass)"
+        )
     if n_axles is None:
         raise ValueError("n_axles is required with spacing/axle_mass")
     N = _int_range("n_axles", old[0], 1)
@@ -338,8 +344,23 @@ def _rk4_steps_per_period(spp, omega_top, t_pass):
     return int(math.ceil(spp * (n_p / RK4_REF_PERIODS) ** 0.25))
 
 
-def _setup(EI, rhoA, span, n_axles, spacing, axle_mass, axle_positions, axle_masses, model,
-           n_modes, damping, steps_per_period, suspension_stiffness, suspension_damping, gravity):
+def _setup(
+    EI,
+    rhoA,
+    span,
+    n_axles,
+    spacing,
+    axle_mass,
+    axle_positions,
+    axle_masses,
+    model,
+    n_modes,
+    damping,
+    steps_per_period,
+    suspension_stiffness,
+    suspension_damping,
+    gravity,
+):
     EI = _pos("EI", EI)
     rhoA = _pos("rhoA", rhoA)
     span = _pos("span", span)
@@ -372,8 +393,24 @@ def _setup(EI, rhoA, span, n_axles, spacing, axle_mass, axle_positions, axle_mas
         if suspension_stiffness is not None:
             _per_axle("suspension_stiffness", suspension_stiffness, N, positive=True)
         _per_axle("suspension_damping", suspension_damping, N, positive=False)
-    return _Setup(model, _MODELS[model], n, N, span, rhoA, EI, omega, zeta, x, masses, ks, cs,
-                  spp, omega_top, g)
+    return _Setup(
+        model,
+        _MODELS[model],
+        n,
+        N,
+        span,
+        rhoA,
+        EI,
+        omega,
+        zeta,
+        x,
+        masses,
+        ks,
+        cs,
+        spp,
+        omega_top,
+        g,
+    )
 
 
 def _speeds_array(speeds):
@@ -421,19 +458,64 @@ _D2 = np.empty((1, 1))
 def _one(s, v, h, tail=0.0, store=False, keep=False, t=_D1, w=_D1, a=_D1, p=_D2, z=_D2):
     """One passage: (w_max, acc_max, contact_min) from the exact force kernel or RK4."""
     if s.code == _k.MODEL_FORCE:
-        wmax, amax, _ = _k.run_force(s.n, s.x, s.span, s.rhoA, s.omega, s.zeta, s.masses, s.g,
-                                     v, h, tail, store, t, w, a)
+        wmax, amax, _ = _k.run_force(
+            s.n, s.x, s.span, s.rhoA, s.omega, s.zeta, s.masses, s.g, v, h, tail, store, t, w, a
+        )
         return wmax, amax, float(s.masses.min()) * s.g
-    wmax, amax, cmin, _ = _k.run(s.code, s.n, s.x, s.span, s.rhoA, s.omega, s.zeta, s.masses,
-                                 s.g, v, s.ks, s.cs, h, tail, store, keep, t, w, a, p, z)
+    wmax, amax, cmin, _ = _k.run(
+        s.code,
+        s.n,
+        s.x,
+        s.span,
+        s.rhoA,
+        s.omega,
+        s.zeta,
+        s.masses,
+        s.g,
+        v,
+        s.ks,
+        s.cs,
+        h,
+        tail,
+        store,
+        keep,
+        t,
+        w,
+        a,
+        p,
+        z,
+    )
     return wmax, amax, cmin
 
 
-def _legacy_rk4_force(s, v):
-    """The pre-exact path for moving forces (RK4 at s.spp), kept for benchmarks/bench_trains."""
+def _legacy_rk4(s, v):
+    """(w_max, acc_max, contact_min) by fixed-step RK4 at h = T_top / s.spp for any model: the
+    pre-change paths (moving forces before the exact solver; masses before the long-passage step
+    rule).  Private; kept so that benchmarks/bench_trains.py can time old and new in one run."""
     h = 2.0 * math.pi / s.omega_top / s.spp
-    return _k.run(_k.MODEL_FORCE, s.n, s.x, s.span, s.rhoA, s.omega, s.zeta, s.masses, s.g, v,
-                  s.ks, s.cs, h, 0.0, False, False, _D1, _D1, _D1, _D2, _D2)[:3]
+    return _k.run(
+        s.code,
+        s.n,
+        s.x,
+        s.span,
+        s.rhoA,
+        s.omega,
+        s.zeta,
+        s.masses,
+        s.g,
+        v,
+        s.ks,
+        s.cs,
+        h,
+        0.0,
+        False,
+        False,
+        _D1,
+        _D1,
+        _D1,
+        _D2,
+        _D2,
+    )[:3]
 
 
 # --------------------------------------------------------------------------- public API
@@ -446,11 +528,28 @@ _TRAIN_DOC = """
     both or neither is a ValueError.  Forces are M_k g."""
 
 
-def simulate(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None, speed,
-             axle_positions=None, axle_masses=None, model="mass", n_modes=3, damping=0.0,
-             steps_per_period=DEFAULT_STEPS_PER_PERIOD, tail_periods=0.0,
-             suspension_stiffness=None, suspension_damping=0.0, gravity=GRAVITY,
-             keep_axle_histories=True, workers=None):
+def simulate(
+    *,
+    EI,
+    rhoA,
+    span,
+    n_axles=None,
+    spacing=None,
+    axle_mass=None,
+    speed,
+    axle_positions=None,
+    axle_masses=None,
+    model="mass",
+    n_modes=3,
+    damping=0.0,
+    steps_per_period=DEFAULT_STEPS_PER_PERIOD,
+    tail_periods=0.0,
+    suspension_stiffness=None,
+    suspension_damping=0.0,
+    gravity=GRAVITY,
+    keep_axle_histories=True,
+    workers=None,
+):
     """Time history of one passage of a train (paper Eq. 1-22; oscillator: Yang et al. 2000).
 
     EI [N m^2], rhoA [kg/m], span l [m], speed v [m/s]; model "mass" (Eq. 9-18, eta = 1), "force"
@@ -468,9 +567,23 @@ def simulate(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None, spee
     Returns SimulationResult (positive DOWN; see the module contract).  DAF = w_max / W_stat,
     W_stat = M_max g l^3/(48 EI) of the heaviest axle (paper Sec. 4 for equal axles).
     """
-    s = _setup(EI, rhoA, span, n_axles, spacing, axle_mass, axle_positions, axle_masses, model,
-               n_modes, damping, steps_per_period, suspension_stiffness, suspension_damping,
-               gravity)
+    s = _setup(
+        EI,
+        rhoA,
+        span,
+        n_axles,
+        spacing,
+        axle_mass,
+        axle_positions,
+        axle_masses,
+        model,
+        n_modes,
+        damping,
+        steps_per_period,
+        suspension_stiffness,
+        suspension_damping,
+        gravity,
+    )
     v = _pos("speed", speed)
     if workers is not None:
         _int_range("workers", workers, 1)
@@ -485,13 +598,15 @@ def simulate(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None, spee
     na = s.N if keep else 0
     p = np.full((na, nt), np.nan)
     z = np.full((na, nt), np.nan)
-    wmax, amax, cmin = _one(s, v, h, tail, True, keep, t, w, a, p if keep else _D2,
-                            z if keep else _D2)
+    wmax, amax, cmin = _one(
+        s, v, h, tail, True, keep, t, w, a, p if keep else _D2, z if keep else _D2
+    )
     if keep and s.code == _k.MODEL_FORCE:
         # constant forces M_k g while on the span [x_k / v, (x_k + l) / v] (kernel's tolerance)
         eps = 1e-10 * s.passage_time(v)
-        on = (t[None, :] >= s.x[:, None] / v - eps) & (t[None, :] <= (s.x[:, None] + s.span) / v
-                                                       + eps)
+        on = (t[None, :] >= s.x[:, None] / v - eps) & (
+            t[None, :] <= (s.x[:, None] + s.span) / v + eps
+        )
         p[on] = np.broadcast_to(s.masses[:, None] * s.g, p.shape)[on]
         z[on] = 0.0
     ws = s.w_stat
@@ -500,9 +615,22 @@ def simulate(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None, spee
     wn = w / ws
     wn.setflags(write=False)
     return SimulationResult(
-        t=t, w_mid=w, w_n=wn, acc_mid=a, contact_force=p, body_disp=z, daf=float(wmax / ws),
-        acc_max=float(amax), contact_min=float(cmin), t_forced_end=s.passage_time(v), w_stat=ws,
-        speed=v, model=s.model, n_modes=s.n, steps_per_period=s.spp, w_max=float(wmax),
+        t=t,
+        w_mid=w,
+        w_n=wn,
+        acc_mid=a,
+        contact_force=p,
+        body_disp=z,
+        daf=float(wmax / ws),
+        acc_max=float(amax),
+        contact_min=float(cmin),
+        t_forced_end=s.passage_time(v),
+        w_stat=ws,
+        speed=v,
+        model=s.model,
+        n_modes=s.n,
+        steps_per_period=s.spp,
+        w_max=float(wmax),
     )
 
 
@@ -532,10 +660,26 @@ def _sweep_setup(s, speeds, workers=None):
     return arr, wmax.reshape(arr.shape), amax.reshape(arr.shape), cmin.reshape(arr.shape)
 
 
-def sweep(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None, speeds,
-          axle_positions=None, axle_masses=None, model="mass", n_modes=3, damping=0.0,
-          steps_per_period=DEFAULT_STEPS_PER_PERIOD, suspension_stiffness=None,
-          suspension_damping=0.0, gravity=GRAVITY, workers=None):
+def sweep(
+    *,
+    EI,
+    rhoA,
+    span,
+    n_axles=None,
+    spacing=None,
+    axle_mass=None,
+    speeds,
+    axle_positions=None,
+    axle_masses=None,
+    model="mass",
+    n_modes=3,
+    damping=0.0,
+    steps_per_period=DEFAULT_STEPS_PER_PERIOD,
+    suspension_stiffness=None,
+    suspension_damping=0.0,
+    gravity=GRAVITY,
+    workers=None,
+):
     """DAF, peak midspan deflection/acceleration and minimum contact force for many speeds.
 
     Same physical arguments and units as :func:`simulate` (paper Eq. 1-22); ``speeds`` [m/s] is an
@@ -548,34 +692,97 @@ def sweep(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None, speeds,
     [m], acc_max [m/s^2] (max |acc_mid| over the forced phase), contact_min [N] (min over axles on
     the span and nodes); w_stat of the heaviest axle.
     """
-    s = _setup(EI, rhoA, span, n_axles, spacing, axle_mass, axle_positions, axle_masses, model,
-               n_modes, damping, steps_per_period, suspension_stiffness, suspension_damping,
-               gravity)
+    s = _setup(
+        EI,
+        rhoA,
+        span,
+        n_axles,
+        spacing,
+        axle_mass,
+        axle_positions,
+        axle_masses,
+        model,
+        n_modes,
+        damping,
+        steps_per_period,
+        suspension_stiffness,
+        suspension_damping,
+        gravity,
+    )
     arr, wmax, amax, cmin = _sweep_setup(s, speeds, workers)
-    return SweepResult(speeds=arr.copy(), daf=wmax / s.w_stat, acc_max=amax, contact_min=cmin,
-                       w_stat=s.w_stat, model=s.model, n_modes=s.n, steps_per_period=s.spp,
-                       w_max=wmax)
+    return SweepResult(
+        speeds=arr.copy(),
+        daf=wmax / s.w_stat,
+        acc_max=amax,
+        contact_min=cmin,
+        w_stat=s.w_stat,
+        model=s.model,
+        n_modes=s.n,
+        steps_per_period=s.spp,
+        w_max=wmax,
+    )
 
 
-def daf_spectrum(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None, speeds,
-                 axle_positions=None, axle_masses=None, model="mass", n_modes=3, damping=0.0,
-                 steps_per_period=DEFAULT_STEPS_PER_PERIOD, suspension_stiffness=None,
-                 suspension_damping=0.0, gravity=GRAVITY, workers=None):
+def daf_spectrum(
+    *,
+    EI,
+    rhoA,
+    span,
+    n_axles=None,
+    spacing=None,
+    axle_mass=None,
+    speeds,
+    axle_positions=None,
+    axle_masses=None,
+    model="mass",
+    n_modes=3,
+    damping=0.0,
+    steps_per_period=DEFAULT_STEPS_PER_PERIOD,
+    suspension_stiffness=None,
+    suspension_damping=0.0,
+    gravity=GRAVITY,
+    workers=None,
+):
     """DAF = max_t W(l/2,t)/W_stat over the forced phase for each speed (paper Sec. 4, Fig. 2-3).
 
     Units and arguments (train forms, ``workers``) as :func:`sweep`; returns an ndarray of the
     shape of ``speeds``.
     """
-    return sweep(EI=EI, rhoA=rhoA, span=span, n_axles=n_axles, spacing=spacing,
-                 axle_mass=axle_mass, axle_positions=axle_positions, axle_masses=axle_masses,
-                 speeds=speeds, model=model, n_modes=n_modes, damping=damping,
-                 steps_per_period=steps_per_period, suspension_stiffness=suspension_stiffness,
-                 suspension_damping=suspension_damping, gravity=gravity, workers=workers).daf
+    return sweep(
+        EI=EI,
+        rhoA=rhoA,
+        span=span,
+        n_axles=n_axles,
+        spacing=spacing,
+        axle_mass=axle_mass,
+        axle_positions=axle_positions,
+        axle_masses=axle_masses,
+        speeds=speeds,
+        model=model,
+        n_modes=n_modes,
+        damping=damping,
+        steps_per_period=steps_per_period,
+        suspension_stiffness=suspension_stiffness,
+        suspension_damping=suspension_damping,
+        gravity=gravity,
+        workers=workers,
+    ).daf
 
 
-def estimate_work(EI, rhoA, span, axle_positions, speeds, n_modes=3,
-                  steps_per_period=DEFAULT_STEPS_PER_PERIOD, model="mass", *,
-                  suspension_stiffness=None, axle_masses=1.0, tail_periods=0.0):
+def estimate_work(
+    EI,
+    rhoA,
+    span,
+    axle_positions,
+    speeds,
+    n_modes=3,
+    steps_per_period=DEFAULT_STEPS_PER_PERIOD,
+    model="mass",
+    *,
+    suspension_stiffness=None,
+    axle_masses=1.0,
+    tail_periods=0.0,
+):
     """Cost of simulating ``speeds`` before running it: WorkEstimate(steps, axle_steps,
     history_bytes).  Cheap (no kernel call): O(N + number of speeds).
 
@@ -589,16 +796,34 @@ def estimate_work(EI, rhoA, span, axle_positions, speeds, n_modes=3,
     :func:`simulate`.  Use it to refuse a run (e.g. steps > MAX_STEPS per speed, or too much
     memory) before starting it.
     """
-    s = _setup(EI, rhoA, span, None, None, None, axle_positions, axle_masses, model, n_modes,
-               0.0, steps_per_period, suspension_stiffness, 0.0, GRAVITY)
+    s = _setup(
+        EI,
+        rhoA,
+        span,
+        None,
+        None,
+        None,
+        axle_positions,
+        axle_masses,
+        model,
+        n_modes,
+        0.0,
+        steps_per_period,
+        suspension_stiffness,
+        0.0,
+        GRAVITY,
+    )
     arr = _speeds_array(speeds).ravel()
     tail = _nonneg("tail_periods", tail_periods) * 2.0 * math.pi / float(s.omega[0])
     steps = [s.steps(float(v), tail) for v in arr]
     total = int(math.ceil(sum(steps)))
     on_span = s.N * s.span / (s.length + s.span)
     nt_max = int(math.ceil(max(steps)))
-    return WorkEstimate(steps=total, axle_steps=int(math.ceil(total * on_span)),
-                        history_bytes=8 * nt_max * (4 + 2 * s.N))
+    return WorkEstimate(
+        steps=total,
+        axle_steps=int(math.ceil(total * on_span)),
+        history_bytes=8 * nt_max * (4 + 2 * s.N),
+    )
 
 
 simulate.__doc__ = simulate.__doc__.replace("{train}", _TRAIN_DOC.strip())
@@ -661,11 +886,31 @@ def _brent_min(f, a, b, xatol, maxiter=200):
     return x
 
 
-def find_resonance(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None, v_min, v_max,
-                   axle_positions=None, axle_masses=None, model="mass", n_modes=3, damping=0.0,
-                   rtol=1e-3, steps_per_period=DEFAULT_STEPS_PER_PERIOD, n_grid=None,
-                   n_candidates=2, candidate_ratio=0.8, suspension_stiffness=None,
-                   suspension_damping=0.0, gravity=GRAVITY, workers=None):
+def find_resonance(
+    *,
+    EI,
+    rhoA,
+    span,
+    n_axles=None,
+    spacing=None,
+    axle_mass=None,
+    v_min,
+    v_max,
+    axle_positions=None,
+    axle_masses=None,
+    model="mass",
+    n_modes=3,
+    damping=0.0,
+    rtol=1e-3,
+    steps_per_period=DEFAULT_STEPS_PER_PERIOD,
+    n_grid=None,
+    n_candidates=2,
+    candidate_ratio=0.8,
+    suspension_stiffness=None,
+    suspension_damping=0.0,
+    gravity=GRAVITY,
+    workers=None,
+):
     """Speed of maximum DAF in [v_min, v_max] (m/s) to relative tolerance ``rtol`` in speed.
 
     Paper Sec. 3-4 (resonance read off the DAF spectrum, Table 1).  Algorithm: a geometric coarse
@@ -687,9 +932,23 @@ def find_resonance(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None
     Returns ResonanceResult(speed [m/s], daf [-], grid_speeds, grid_daf (every evaluation),
     coarse_speeds, coarse_daf, n_evaluations).
     """
-    s = _setup(EI, rhoA, span, n_axles, spacing, axle_mass, axle_positions, axle_masses, model,
-               n_modes, damping, steps_per_period, suspension_stiffness, suspension_damping,
-               gravity)
+    s = _setup(
+        EI,
+        rhoA,
+        span,
+        n_axles,
+        spacing,
+        axle_mass,
+        axle_positions,
+        axle_masses,
+        model,
+        n_modes,
+        damping,
+        steps_per_period,
+        suspension_stiffness,
+        suspension_damping,
+        gravity,
+    )
     v_min = _pos("v_min", v_min)
     v_max = _pos("v_max", v_max)
     if not v_max > v_min:
@@ -711,8 +970,11 @@ def find_resonance(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None
     vc = np.geomspace(v_min, v_max, n_grid)
     dc = _run_speeds(s_coarse, vc, workers)[0] / s.w_stat
     # local maxima of the coarse grid (ends included), best first
-    idx = [i for i in range(n_grid)
-           if (i == 0 or dc[i] >= dc[i - 1]) and (i == n_grid - 1 or dc[i] >= dc[i + 1])]
+    idx = [
+        i
+        for i in range(n_grid)
+        if (i == 0 or dc[i] >= dc[i - 1]) and (i == n_grid - 1 or dc[i] >= dc[i + 1])
+    ]
     idx.sort(key=lambda i: -dc[i])
     idx = [i for i in idx[:n_candidates] if dc[i] >= candidate_ratio * dc[idx[0]]]
     brackets = [(vc[max(i - 1, 0)], vc[min(i + 1, n_grid - 1)]) for i in idx]
@@ -747,6 +1009,12 @@ def find_resonance(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None
     V, first = np.unique(allv, return_index=True)
     D = alld[first]
     order = np.argsort(V)
-    return ResonanceResult(speed=float(best_v), daf=float(best_d), grid_speeds=V[order],
-                           grid_daf=D[order], coarse_speeds=vc, coarse_daf=dc,
-                           n_evaluations=int(V.size + vc.size))
+    return ResonanceResult(
+        speed=float(best_v),
+        daf=float(best_d),
+        grid_speeds=V[order],
+        grid_daf=D[order],
+        coarse_speeds=vc,
+        coarse_daf=dc,
+        n_evaluations=int(V.size + vc.size),
+    )

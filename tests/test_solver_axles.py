@@ -9,8 +9,15 @@ import pytest
 from _solver_trains import hslm_a, irregular_train
 from scipy.integrate import solve_ivp
 
-from solver import (MAX_STEPS, WorkEstimate, daf_spectrum, estimate_work, find_resonance,
-                    simulate, sweep)
+from solver import (
+    MAX_STEPS,
+    WorkEstimate,
+    daf_spectrum,
+    estimate_work,
+    find_resonance,
+    simulate,
+    sweep,
+)
 
 L, EI, RHOA, G = 20.0, 1.0e10, 1.0e4, 9.80665
 OMEGA1 = (math.pi / L) ** 2 * math.sqrt(EI / RHOA)
@@ -28,8 +35,14 @@ def test_uniform_train_given_either_way_is_identical(model):
     v = np.array([0.5, 0.83, 1.0]) * VP
     a = sweep(**BEAM, **OLD, speeds=v, model=model, **extra)
     b = sweep(**BEAM, **NEW, speeds=v, model=model, **extra)
-    c = sweep(**BEAM, axle_positions=list(np.arange(15) * LM),
-              axle_masses=np.full(15, OLD["axle_mass"]), speeds=v, model=model, **extra)
+    c = sweep(
+        **BEAM,
+        axle_positions=list(np.arange(15) * LM),
+        axle_masses=np.full(15, OLD["axle_mass"]),
+        speeds=v,
+        model=model,
+        **extra,
+    )
     for r in (b, c):
         assert np.array_equal(a.daf, r.daf) and np.array_equal(a.acc_max, r.acc_max)
         assert np.array_equal(a.contact_min, r.contact_min) and a.w_stat == r.w_stat
@@ -46,27 +59,33 @@ def test_positions_are_shifted_to_the_leading_axle():
     np.testing.assert_allclose(a.daf, b.daf, rtol=1e-12)
 
 
-@pytest.mark.parametrize(("kw", "match"), [
-    (dict(OLD, **NEW), "not both"),
-    (dict(n_axles=15, spacing=LM, axle_masses=3e4), "not both"),
-    (dict(), "give the train"),
-    (dict(axle_positions=[0.0, 5.0]), "axle_masses"),
-    (dict(axle_masses=3e4), "axle_positions"),
-    (dict(axle_positions=[0.0, 5.0, 5.0], axle_masses=3e4), "strictly increasing"),
-    (dict(axle_positions=[0.0, 5.0, 3.0], axle_masses=3e4), "strictly increasing"),
-    (dict(axle_positions=[0.0, math.nan], axle_masses=3e4), "axle_positions"),
-    (dict(axle_positions=[], axle_masses=3e4), "axle_positions"),
-    (dict(axle_positions=[[0.0, 1.0]], axle_masses=3e4), "axle_positions"),
-    (dict(axle_positions=[0.0, 5.0], axle_masses=[3e4, 0.0]), "axle_masses"),
-    (dict(axle_positions=[0.0, 5.0], axle_masses=[3e4, -1.0]), "axle_masses"),
-    (dict(axle_positions=[0.0, 5.0], axle_masses=[3e4, 3e4, 3e4]), "axle_masses"),
-    (dict(axle_positions=[0.0, 5.0], axle_masses=math.inf), "axle_masses"),
-    (dict(axle_positions=[0.0, 5.0], axle_masses="heavy"), "axle_masses"),
-])
+@pytest.mark.parametrize(
+    ("kw", "match"),
+    [
+        (dict(OLD, **NEW), "not both"),
+        (dict(n_axles=15, spacing=LM, axle_masses=3e4), "not both"),
+        (dict(), "give the train"),
+        (dict(axle_positions=[0.0, 5.0]), "axle_masses"),
+        (dict(axle_masses=3e4), "axle_positions"),
+        (dict(axle_positions=[0.0, 5.0, 5.0], axle_masses=3e4), "strictly increasing"),
+        (dict(axle_positions=[0.0, 5.0, 3.0], axle_masses=3e4), "strictly increasing"),
+        (dict(axle_positions=[0.0, math.nan], axle_masses=3e4), "axle_positions"),
+        (dict(axle_positions=[], axle_masses=3e4), "axle_positions"),
+        (dict(axle_positions=[[0.0, 1.0]], axle_masses=3e4), "axle_positions"),
+        (dict(axle_positions=[0.0, 5.0], axle_masses=[3e4, 0.0]), "axle_masses"),
+        (dict(axle_positions=[0.0, 5.0], axle_masses=[3e4, -1.0]), "axle_masses"),
+        (dict(axle_positions=[0.0, 5.0], axle_masses=[3e4, 3e4, 3e4]), "axle_masses"),
+        (dict(axle_positions=[0.0, 5.0], axle_masses=math.inf), "axle_masses"),
+        (dict(axle_positions=[0.0, 5.0], axle_masses="heavy"), "axle_masses"),
+    ],
+)
 def test_bad_train(kw, match):
-    for fn, extra in ((simulate, dict(speed=30.0)), (sweep, dict(speeds=[30.0])),
-                      (daf_spectrum, dict(speeds=[30.0])),
-                      (find_resonance, dict(v_min=20.0, v_max=30.0))):
+    for fn, extra in (
+        (simulate, dict(speed=30.0)),
+        (sweep, dict(speeds=[30.0])),
+        (daf_spectrum, dict(speeds=[30.0])),
+        (find_resonance, dict(v_min=20.0, v_max=30.0)),
+    ):
         with pytest.raises(ValueError, match=match):
             fn(**BEAM, **kw, **extra)
 
@@ -74,8 +93,15 @@ def test_bad_train(kw, match):
 def test_per_axle_suspension_and_bad_lengths():
     x, m = irregular_train()
     ks = m * (2.5 * OMEGA1) ** 2
-    r = simulate(**BEAM, axle_positions=x, axle_masses=m, speed=30.0, model="oscillator",
-                 suspension_stiffness=ks, suspension_damping=0.05 * 2 * np.sqrt(ks * m))
+    r = simulate(
+        **BEAM,
+        axle_positions=x,
+        axle_masses=m,
+        speed=30.0,
+        model="oscillator",
+        suspension_stiffness=ks,
+        suspension_damping=0.05 * 2 * np.sqrt(ks * m),
+    )
     assert r.contact_force.shape == (x.size, r.t.size) and np.isfinite(r.daf)
     for key, val in (("suspension_stiffness", ks[:-1]), ("suspension_damping", -ks)):
         kw = dict(suspension_stiffness=ks)
@@ -134,15 +160,20 @@ def _reference_mass(x, masses, v, n=3):
         for xk, mk in zip(x, masses, strict=True):
             X = v * t - xk
             if 0.0 <= X <= L:
-                w, dw, ddw = A * np.sin(kk * X), A * kk * np.cos(kk * X), -A * kk**2 * np.sin(kk * X)
+                w, dw, ddw = (
+                    A * np.sin(kk * X),
+                    A * kk * np.cos(kk * X),
+                    -A * kk**2 * np.sin(kk * X),
+                )
                 M += mk * np.outer(w, w)
                 rhs_ = rhs_ + mk * w * (G - 2 * v * (dw @ qd) - v * v * (ddw @ q))
         return np.concatenate((qd, np.linalg.solve(M, rhs_)))
 
     t_end = (x[-1] + L) / v
     t = np.linspace(0.0, t_end, 4001)
-    sol = solve_ivp(rhs, (0.0, t_end), np.zeros(2 * n), method="DOP853", rtol=1e-10, atol=1e-14,
-                    t_eval=t)
+    sol = solve_ivp(
+        rhs, (0.0, t_end), np.zeros(2 * n), method="DOP853", rtol=1e-10, atol=1e-14, t_eval=t
+    )
     return sol.t, (A * np.sin(kk * L / 2)) @ sol.y[:n]
 
 
@@ -167,8 +198,9 @@ def test_few_axles_contact_form_with_unequal_masses():
 @pytest.mark.parametrize("model", ["force", "mass"])
 def test_workers_do_not_change_results(model):
     x, P = hslm_a(3)
-    kw = dict(**BEAM, axle_positions=x, axle_masses=P / G, model=model,
-              speeds=np.linspace(40.0, 90.0, 7))
+    kw = dict(
+        **BEAM, axle_positions=x, axle_masses=P / G, model=model, speeds=np.linspace(40.0, 90.0, 7)
+    )
     a = sweep(**kw, workers=1)
     b = sweep(**kw, workers=2)
     c = sweep(**kw)

@@ -17,8 +17,12 @@ def _kw(n, ratio, beta):
     return dict(EI=EI, rhoA=RHOA, span=L, n_axles=n, spacing=ratio * L, axle_mass=beta * RHOA * L)
 
 
-CASES = [(15, 0.3, 0.15, "mass"), (15, 0.6, 0.20, "mass"), (25, 0.3, 0.20, "mass"),
-         (15, 0.3, 0.10, "force")]
+CASES = [
+    (15, 0.3, 0.15, "mass"),
+    (15, 0.6, 0.20, "mass"),
+    (25, 0.3, 0.20, "mass"),
+    (15, 0.3, 0.10, "force"),
+]
 
 
 @pytest.mark.parametrize(("n", "ratio", "beta", "model"), CASES)
@@ -26,8 +30,9 @@ def test_doubling_steps_changes_daf_below_1e4(n, ratio, beta, model):
     vp = ratio * L * OMEGA1 / (2 * math.pi)
     v = np.array([0.5, 0.78, 0.85, 0.92, 1.0, 1.1]) * vp
     d1 = daf_spectrum(**_kw(n, ratio, beta), speeds=v, model=model)
-    d2 = daf_spectrum(**_kw(n, ratio, beta), speeds=v, model=model,
-                      steps_per_period=2 * DEFAULT_STEPS_PER_PERIOD)
+    d2 = daf_spectrum(
+        **_kw(n, ratio, beta), speeds=v, model=model, steps_per_period=2 * DEFAULT_STEPS_PER_PERIOD
+    )
     assert np.max(np.abs(d1 / d2 - 1.0)) < 1e-4
 
 
@@ -50,9 +55,15 @@ def _hslm_kw():
 
 
 LONG = [  # (name, kwargs, speeds [m/s]) incl. the worst speeds found on a 41/61-speed scan
-    ("N=50, l_m=0.41 l", dict(EI=EI, rhoA=RHOA, span=L, n_axles=50, spacing=0.41 * L,
-                               axle_mass=0.15 * RHOA * L),
-     np.array([0.6, 0.76, 0.78, 0.8013, 0.82, 0.85, 0.94, 1.0]) * 0.41 * L * OMEGA1 / (2 * math.pi)),
+    (
+        "N=50, l_m=0.41 l",
+        dict(EI=EI, rhoA=RHOA, span=L, n_axles=50, spacing=0.41 * L, axle_mass=0.15 * RHOA * L),
+        np.array([0.6, 0.76, 0.78, 0.8013, 0.82, 0.85, 0.94, 1.0])
+        * 0.41
+        * L
+        * OMEGA1
+        / (2 * math.pi),
+    ),
     ("HSLM-A1, f1=5 Hz", _hslm_kw(), np.array([40.0, 45.0, 62.0, 85.0, 89.0, 110.3, 116.7])),
 ]
 

@@ -35,10 +35,20 @@ def _mode_response(tau, w, zeta, Om, T, F):
 
     def forced(s):
         e = np.exp(-zeta * w * s)
-        q = a * np.sin(Om * s) + b * np.cos(Om * s) + e * (c1 * np.cos(wd * s) + c2 * np.sin(wd * s))
-        qd = (a * Om * np.cos(Om * s) - b * Om * np.sin(Om * s)
-              + e * ((-zeta * w * c1 + wd * c2) * np.cos(wd * s)
-                     + (-zeta * w * c2 - wd * c1) * np.sin(wd * s)))
+        q = (
+            a * np.sin(Om * s)
+            + b * np.cos(Om * s)
+            + e * (c1 * np.cos(wd * s) + c2 * np.sin(wd * s))
+        )
+        qd = (
+            a * Om * np.cos(Om * s)
+            - b * Om * np.sin(Om * s)
+            + e
+            * (
+                (-zeta * w * c1 + wd * c2) * np.cos(wd * s)
+                + (-zeta * w * c2 - wd * c1) * np.sin(wd * s)
+            )
+        )
         return F * q, F * qd
 
     q = np.zeros_like(tau)
@@ -51,8 +61,10 @@ def _mode_response(tau, w, zeta, Om, T, F):
     e = np.exp(-zeta * w * s)
     B = (qdT[0] + zeta * w * qT[0]) / wd
     q[off] = e * (qT[0] * np.cos(wd * s) + B * np.sin(wd * s))
-    qd[off] = e * ((-zeta * w * qT[0] + wd * B) * np.cos(wd * s)
-                   + (-zeta * w * B - wd * qT[0]) * np.sin(wd * s))
+    qd[off] = e * (
+        (-zeta * w * qT[0] + wd * B) * np.cos(wd * s)
+        + (-zeta * w * B - wd * qT[0]) * np.sin(wd * s)
+    )
     f = np.where(on, F * np.sin(Om * np.clip(tau, 0.0, T)), 0.0)
     return q, qd, f - 2.0 * zeta * w * qd - w * w * q
 
@@ -81,12 +93,18 @@ def reference_peaks(x, forces, v, zeta):
     t = np.linspace(0.0, t_end, 60001)
     w, a = reference_midspan(t, x, forces, v, zeta)
     out = []
-    for fn, vals in ((lambda s: reference_midspan(s, x, forces, v, zeta)[0][0], w),
-                     (lambda s: abs(reference_midspan(s, x, forces, v, zeta)[1][0]), np.abs(a))):
+    for fn, vals in (
+        (lambda s: reference_midspan(s, x, forces, v, zeta)[0][0], w),
+        (lambda s: abs(reference_midspan(s, x, forces, v, zeta)[1][0]), np.abs(a)),
+    ):
         j = int(np.argmax(vals))
         lo, hi = t[max(j - 1, 0)], t[min(j + 1, t.size - 1)]
-        r = minimize_scalar(lambda s, f=fn: -f(s), bounds=(lo, hi), method="bounded",
-                            options={"xatol": 1e-12 * t_end})
+        r = minimize_scalar(
+            lambda s, f=fn: -f(s),
+            bounds=(lo, hi),
+            method="bounded",
+            options={"xatol": 1e-12 * t_end},
+        )
         out.append(max(vals[j], -r.fun))
     return out
 
@@ -94,8 +112,12 @@ def reference_peaks(x, forces, v, zeta):
 HX, HP = hslm_a(1)
 IX, IM = irregular_train()
 CASES = [  # (train, speed [m/s], zeta): HSLM-A1 resonates at v = D f_1 = 90 m/s (and 45 m/s)
-    ("HSLM-A1", 90.0, 0.01), ("HSLM-A1", 90.0, 0.0), ("HSLM-A1", 45.0, 0.01),
-    ("HSLM-A1", 71.3, 0.01), ("irregular", 33.0, 0.02), ("irregular", 61.7, 0.0),
+    ("HSLM-A1", 90.0, 0.01),
+    ("HSLM-A1", 90.0, 0.0),
+    ("HSLM-A1", 45.0, 0.01),
+    ("HSLM-A1", 71.3, 0.01),
+    ("irregular", 33.0, 0.02),
+    ("irregular", 61.7, 0.0),
 ]
 
 
@@ -106,9 +128,21 @@ def test_exact_force_matches_independent_modal_solution(train, v, zeta):
     else:
         x, forces, masses = IX, IM * G, IM
     w_ref, a_ref = reference_peaks(x, forces, v, zeta)
-    r = simulate(EI=EI, rhoA=RHOA, span=L, axle_positions=x, axle_masses=masses, speed=v,
-                 model="force", n_modes=N_MODES, damping=zeta, gravity=G)
-    print(f"{train} v={v}: w_max {r.w_max:.6e} ref {w_ref:.6e}, acc {r.acc_max:.5f} ref {a_ref:.5f}")
+    r = simulate(
+        EI=EI,
+        rhoA=RHOA,
+        span=L,
+        axle_positions=x,
+        axle_masses=masses,
+        speed=v,
+        model="force",
+        n_modes=N_MODES,
+        damping=zeta,
+        gravity=G,
+    )
+    print(
+        f"{train} v={v}: w_max {r.w_max:.6e} ref {w_ref:.6e}, acc {r.acc_max:.5f} ref {a_ref:.5f}"
+    )
     assert r.w_max == pytest.approx(w_ref, rel=1e-4)
     assert r.acc_max == pytest.approx(a_ref, rel=5e-4)
     # the history itself, at nodes
@@ -116,8 +150,18 @@ def test_exact_force_matches_independent_modal_solution(train, v, zeta):
     assert np.max(np.abs(r.w_mid - w_hist)) < 1e-6 * np.max(np.abs(w_hist))
     assert np.max(np.abs(r.acc_mid - a_hist)) < 1e-6 * np.max(np.abs(a_hist))
     # sweep returns the same scalars; W_stat is that of the heaviest axle
-    s = sweep(EI=EI, rhoA=RHOA, span=L, axle_positions=x, axle_masses=masses, speeds=[v],
-              model="force", n_modes=N_MODES, damping=zeta, gravity=G)
+    s = sweep(
+        EI=EI,
+        rhoA=RHOA,
+        span=L,
+        axle_positions=x,
+        axle_masses=masses,
+        speeds=[v],
+        model="force",
+        n_modes=N_MODES,
+        damping=zeta,
+        gravity=G,
+    )
     assert s.w_max[0] == r.w_max and s.acc_max[0] == r.acc_max
     assert s.w_stat == pytest.approx(np.max(masses) * G * L**3 / (48.0 * EI), rel=1e-14)
     assert s.daf[0] == pytest.approx(r.w_max / s.w_stat, rel=1e-14)
@@ -125,8 +169,16 @@ def test_exact_force_matches_independent_modal_solution(train, v, zeta):
 
 def test_exact_force_is_independent_of_the_sampling_step():
     # exact maps: the step only sets where the history is sampled
-    kw = dict(EI=EI, rhoA=RHOA, span=L, axle_positions=HX, axle_masses=HP / G, model="force",
-              damping=0.01, speeds=np.array([60.0, 90.0, 110.0]))
+    kw = dict(
+        EI=EI,
+        rhoA=RHOA,
+        span=L,
+        axle_positions=HX,
+        axle_masses=HP / G,
+        model="force",
+        damping=0.01,
+        speeds=np.array([60.0, 90.0, 110.0]),
+    )
     a = sweep(**kw)
     b = sweep(**kw, steps_per_period=96)
     np.testing.assert_allclose(a.w_max, b.w_max, rtol=2e-6)

@@ -45,8 +45,12 @@ def fryba_daf(a):
     w = fryba_midspan(t, a)
     i = int(np.argmax(w))
     lo, hi = t[max(i - 1, 0)], t[min(i + 1, t.size - 1)]
-    res = minimize_scalar(lambda s: -fryba_midspan(s, a)[0], bounds=(lo, hi), method="bounded",
-                          options={"xatol": 1e-12 * T})
+    res = minimize_scalar(
+        lambda s: -fryba_midspan(s, a)[0],
+        bounds=(lo, hi),
+        method="bounded",
+        options={"xatol": 1e-12 * T},
+    )
     return max(w[i], -res.fun)
 
 
@@ -54,8 +58,18 @@ def fryba_daf(a):
 def test_single_moving_force_daf_matches_fryba(a):
     v = a * OMEGA1 * L / math.pi
     # 9 modes: odd modes 11, 13, ... contribute < 2e-4 of the static midspan deflection
-    r = simulate(EI=EI, rhoA=RHOA, span=L, n_axles=1, spacing=1.0, axle_mass=P_MASS, speed=v,
-                 model="force", n_modes=9, gravity=G)
+    r = simulate(
+        EI=EI,
+        rhoA=RHOA,
+        span=L,
+        n_axles=1,
+        spacing=1.0,
+        axle_mass=P_MASS,
+        speed=v,
+        model="force",
+        n_modes=9,
+        gravity=G,
+    )
     expected = fryba_daf(a)
     assert r.daf == pytest.approx(expected, rel=3e-3)
     # the history itself, at a few times inside the forced phase

@@ -36,8 +36,9 @@ def test_stiff_suspension_reproduces_moving_mass():
     # relative size ~ (omega_1/omega_s)^2 = 1/Omega^2 = 1e-4 at Omega = 100; measured ~4e-4 here
     # at the resonance, so 2e-3 leaves margin while a wrong coupling would be off by > 10 %.
     dm = daf_spectrum(**_kw(0.2), speeds=V)
-    do = daf_spectrum(**_kw(0.2), speeds=V, model="oscillator",
-                      suspension_stiffness=_ks(0.2, 100.0))
+    do = daf_spectrum(
+        **_kw(0.2), speeds=V, model="oscillator", suspension_stiffness=_ks(0.2, 100.0)
+    )
     np.testing.assert_allclose(do, dm, rtol=2e-3)
 
 
@@ -45,8 +46,7 @@ def test_soft_suspension_reproduces_moving_force():
     # K_s -> 0: the slack spring carries M g; the dynamic spring force ~ K_s * W is ~Omega^2
     # of the weight's effect: Omega = 0.01 gives ~3e-4 (measured); tolerance 2e-3.
     df = daf_spectrum(**_kw(0.2), speeds=V, model="force")
-    do = daf_spectrum(**_kw(0.2), speeds=V, model="oscillator",
-                      suspension_stiffness=_ks(0.2, 0.01))
+    do = daf_spectrum(**_kw(0.2), speeds=V, model="oscillator", suspension_stiffness=_ks(0.2, 0.01))
     np.testing.assert_allclose(do, df, rtol=2e-3)
 
 
@@ -58,7 +58,7 @@ def _reference_single_oscillator(v, M, ks, cs, n_modes=15):
     n = n_modes
 
     def rhs(t, y):
-        q, qd, z, zd = y[:n], y[n:2 * n], y[2 * n], y[2 * n + 1]
+        q, qd, z, zd = y[:n], y[n : 2 * n], y[2 * n], y[2 * n + 1]
         x = v * t
         w = A * np.sin(kk * x)
         dw = A * kk * np.cos(kk * x)
@@ -70,13 +70,16 @@ def _reference_single_oscillator(v, M, ks, cs, n_modes=15):
 
     T = L / v
     t = np.linspace(0.0, T, 2001)
-    sol = solve_ivp(rhs, (0.0, T), np.zeros(2 * n + 2), method="DOP853", rtol=1e-10,
-                    atol=1e-14, t_eval=t)
+    sol = solve_ivp(
+        rhs, (0.0, T), np.zeros(2 * n + 2), method="DOP853", rtol=1e-10, atol=1e-14, t_eval=t
+    )
     wmid = A * np.sin(kk * L / 2)
     return sol.t, wmid @ sol.y[:n], sol.y[2 * n]
 
 
-@pytest.mark.parametrize(("Om", "zeta_s", "a"), [(1.0, 0.0, 0.3), (2.0, 0.1, 0.6), (0.7, 0.05, 1.0)])
+@pytest.mark.parametrize(
+    ("Om", "zeta_s", "a"), [(1.0, 0.0, 0.3), (2.0, 0.1, 0.6), (0.7, 0.05, 1.0)]
+)
 def test_single_oscillator_vs_independent_modal_solution(Om, zeta_s, a):
     beta = 0.2
     M = beta * RHOA * L
@@ -84,8 +87,14 @@ def test_single_oscillator_vs_independent_modal_solution(Om, zeta_s, a):
     cs = 2.0 * zeta_s * math.sqrt(ks * M)
     v = a * OMEGA1 * L / math.pi
     t_ref, w_ref, z_ref = _reference_single_oscillator(v, M, ks, cs)
-    r = simulate(**_kw(beta, n=1), speed=v, model="oscillator", n_modes=15,
-                 suspension_stiffness=ks, suspension_damping=cs)
+    r = simulate(
+        **_kw(beta, n=1),
+        speed=v,
+        model="oscillator",
+        n_modes=15,
+        suspension_stiffness=ks,
+        suspension_damping=cs,
+    )
     w = np.interp(t_ref, r.t, r.w_mid)
     z = np.interp(t_ref, r.t, r.body_disp[0])
     scale = np.max(np.abs(w_ref))
@@ -97,8 +106,9 @@ def test_single_oscillator_vs_independent_modal_solution(Om, zeta_s, a):
 def test_oscillator_contact_force_and_static_entry():
     beta = 0.2
     M = beta * RHOA * L
-    r = simulate(**_kw(beta), speed=0.8 * VP, model="oscillator",
-                 suspension_stiffness=_ks(beta, 2.0))
+    r = simulate(
+        **_kw(beta), speed=0.8 * VP, model="oscillator", suspension_stiffness=_ks(beta, 2.0)
+    )
     P = r.contact_force
     assert P.shape == r.body_disp.shape == (15, r.t.size)
     # body k enters in static equilibrium: contact force M g and zero displacement at entry
@@ -118,12 +128,19 @@ def test_fig7_trend_oscillator_approaches_moving_mass():
     rm = find_resonance(**kw, v_min=0.6 * VP, v_max=1.1 * VP)
     dv, dd = [], []
     for Om in FIG7_OMEGAS:
-        ro = find_resonance(**kw, v_min=0.6 * VP, v_max=1.1 * VP, model="oscillator",
-                            suspension_stiffness=_ks(0.2, Om))
+        ro = find_resonance(
+            **kw,
+            v_min=0.6 * VP,
+            v_max=1.1 * VP,
+            model="oscillator",
+            suspension_stiffness=_ks(0.2, Om),
+        )
         dv.append(abs(ro.speed / rm.speed - 1.0))
         dd.append(abs(ro.daf / rm.daf - 1.0))
-        print(f"Omega={Om}: v_osc/v_p={ro.speed / VP:.4f} (mass {rm.speed / VP:.4f}), "
-              f"DAF_osc={ro.daf:.4f} (mass {rm.daf:.4f})")
+        print(
+            f"Omega={Om}: v_osc/v_p={ro.speed / VP:.4f} (mass {rm.speed / VP:.4f}), "
+            f"DAF_osc={ro.daf:.4f} (mass {rm.daf:.4f})"
+        )
     assert all(x > y for x, y in zip(dv[:-1], dv[1:], strict=True))
     assert all(x > y for x, y in zip(dd[:-1], dd[1:], strict=True))
     # paper: close agreement from Omega >= 2 (here: speed within 5 %, DAF within 7 %)

@@ -1,0 +1,204 @@
+"""Design workload benchmark (run: python benchmarks/bench_trains.py [--quick]).
+
+All ten HSLM-A trains (EN 1991-2; axle lists from the recipe in tests/_solver_trains.py) x 277
+speeds (40 m/s = 144 km/h to 1.2 x 350 km/h at 1 km/h steps) x moving forces and moving masses,
+3 modes, 20 m span, rhoA = 15000 kg/m, EI for f_1 = 5 Hz, no damping.
+
+Prints, all measured in this one run:
+* cold compile time (empty NUMBA_CACHE_DIR, fresh interpreter);
+* the workload with today's solver (exact moving forces; RK4 moving masses with the
+  long-passage step rule), total and per model, with its accuracy: DAF and peak acceleration
+  against a reference run (forces: 4x denser sampling; masses: 4x the RK4 steps, on a subset);
+* the same passages through the pre-change paths (fixed-step RK4 at 24 steps per period for
+  both models, solver.core._legacy_rk4) with their accuracy against the same references, and the
+  speed ratio new/old.
+``--quick`` uses every 4th speed (for a smoke run).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+sys.path.insert(0, ROOT)
+sys.path.insert(0, os.path.join(ROOT, "tests"))
+
+from _solver_trains import hslm_a  # noqa: E402
+
+import solver  # noqa: E402
+from solver import core  # noqa: E402
+
+G = 9.80665
+L, RHOA, F1 = 20.0, 15000.0, 5.0
+EI = (2.0 * F1 * L**2 / math.pi) ** 2 * RHOA
+SPEEDS = np.arange(144, 421) / 3.6  # m/s, 277 speeds
+TRAINS = {i: hslm_a(i) for i in range(1, 11)}
+
+COLD = """
+import math, sys, time, numpy as np
+t = time.perf_counter()
+import solver
+x = np.array([0.0, 3.0, 14.0, 17.0, 20.5, 22.5])
+kw = dict(EI=1e10, rhoA=1.5e4, span=20.0, axle_positions=x, axle_masses=17e3, speeds=[60.0])
+solver.sweep(**kw, model="force")
+a = time.perf_counter() - t
+t = time.perf_counter()
+solver.sweep(**kw, model="mass")
+b = time.perf_counter() - t
+t = time.perf_counter()
+solver.simulate(**{k: v for k, v in kw.items() if k != "speeds"}, speed=60.0)
+c = time.perf_counter() - t
+print(f"import + force sweep {a:.1f} s, mass sweep {b:.1f} s, simulate {c:.1f} s")
+"""
+
+
+def cold_compile():
+    with tempfile.TemporaryDirectory() as d:
+        env = dict(os.environ, NUMBA_CACHE_DIR=d, PYTHONPATH=ROOT)
+        t = time.perf_counter()
+        out = subprocess.run(
+            [sys.executable, "-c", COLD], env=env, capture_output=True, text=True, timeout=900
+        )
+        total = time.perf_counter() - t
+    return (out.stdout.strip() or out.stderr.strip()[-300:]) + f"; process total {total:.1f} s"
+
+
+def kw(i):
+    x, p = TRAINS[i]
+    return dict(EI=EI, rhoA=RHOA, span=L, axle_positions=x, axle_masses=p / G, n_modes=3, gravity=G)
+
+
+def run_new(speeds, model, **extra):
+    """{train: SweepResult} and the wall time of the whole set (default threads)."""
+    t = time.perf_counter()
+    out = {i: solver.sweep(**kw(i), speeds=speeds, model=model, **extra) for i in TRAINS}
+    return out, time.perf_counter() - t
+
+
+def run_legacy(speeds, model, trains=TRAINS):
+    """Pre-change fixed-step RK4 at 24 steps/period: {train: (daf, acc)} and the wall time.
+
+    Speeds are split over the same number of threads as the new path uses."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    nth = core._n_threads()
+    out = {}
+    t = time.perf_counter()
+    for i in trains:
+        k = kw(i)
+        s = core._setup(
+            k["EI"],
+            k["rhoA"],
+            k["span"],
+            None,
+            None,
+            None,
+            k["axle_positions"],
+            k["axle_masses"],
+            model,
+            3,
+            0.0,
+            24,
+            None,
+            0.0,
+            G,
+        )
+        w = np.empty(speeds.size)
+        a = np.empty(speeds.size)
+
+        def part(j, s=s, w=w, a=a):
+            for m in range(j, speeds.size, nth):
+                w[m], a[m], _ = core._legacy_rk4(s, float(speeds[m]))
+
+        with ThreadPoolExecutor(nth) as pool:
+            list(pool.map(part, range(nth)))
+        out[i] = (w / s.w_stat, a)
+    return out, time.perf_counter() - t
+
+
+def err(a, b):
+    return float(np.max(np.abs(np.asarray(a) / np.asarray(b) - 1.0)))
+
+
+def main():
+    speeds = SPEEDS[::4] if "--quick" in sys.argv else SPEEDS
+    import numba
+
+    print(
+        f"numba {numba.__version__}, {core._n_threads()} threads, {os.cpu_count()} cpus; "
+        f"{len(TRAINS)} HSLM-A trains ({min(x.size for x, _ in TRAINS.values())}-"
+        f"{max(x.size for x, _ in TRAINS.values())} axles) x {speeds.size} speeds "
+        f"({speeds[0]:.2f}-{speeds[-1]:.2f} m/s), span {L} m, f_1 = {F1} Hz, 3 modes"
+    )
+    print(f"cold compile (empty NUMBA_CACHE_DIR, subprocess): {cold_compile()}")
+    run_new(speeds[:2], "force")  # warm (cache load)
+    run_new(speeds[:2], "mass")
+    run_legacy(speeds[:2], "force", trains=[1])
+
+    f_new, t_f = run_new(speeds, "force")
+    m_new, t_m = run_new(speeds, "mass")
+    print(
+        f"NEW  workload: forces {t_f:.2f} s + masses {t_m:.2f} s = {t_f + t_m:.2f} s "
+        f"({2 * len(TRAINS) * speeds.size} passages)"
+    )
+
+    # accuracy of the new path
+    f_ref, _ = run_new(speeds, "force", steps_per_period=96)
+    e_fd = max(err(f_new[i].daf, f_ref[i].daf) for i in TRAINS)
+    e_fa = max(err(f_new[i].acc_max, f_ref[i].acc_max) for i in TRAINS)
+    print(
+        f"  forces: max |DAF - ref| / ref = {e_fd:.1e}, acceleration {e_fa:.1e} "
+        f"(ref: same exact solver sampled 4x denser)"
+    )
+    sub = speeds[::8]
+    sub_idx = np.arange(speeds.size)[::8]
+    trains_sub = [1, 5, 10]
+    e_md = e_ma = 0.0
+    for i in trains_sub:
+        ref = solver.sweep(**kw(i), speeds=sub, model="mass", steps_per_period=96)
+        e_md = max(e_md, err(m_new[i].daf[sub_idx], ref.daf))
+        e_ma = max(e_ma, err(m_new[i].acc_max[sub_idx], ref.acc_max))
+    print(
+        f"  masses: max DAF error = {e_md:.1e}, acceleration {e_ma:.1e} (ref: 4x RK4 steps, "
+        f"HSLM-A{trains_sub}, {sub.size} speeds each)"
+    )
+
+    # pre-change paths on the same passages
+    f_old, t_fo = run_legacy(speeds, "force")
+    m_old, t_mo = run_legacy(speeds, "mass")
+    print(
+        f"OLD  workload (fixed-step RK4, 24 steps/period): forces {t_fo:.2f} s + masses "
+        f"{t_mo:.2f} s = {t_fo + t_mo:.2f} s"
+    )
+    e_ofd = max(err(f_old[i][0], f_ref[i].daf) for i in TRAINS)
+    e_ofa = max(err(f_old[i][1], f_ref[i].acc_max) for i in TRAINS)
+    e_omd = max(
+        err(
+            m_old[i][0][sub_idx],
+            solver.sweep(**kw(i), speeds=sub, model="mass", steps_per_period=96).daf,
+        )
+        for i in trains_sub
+    )
+    print(
+        f"  old forces: DAF error {e_ofd:.1e}, acceleration {e_ofa:.1e}; old masses: DAF "
+        f"error {e_omd:.1e} (same references)"
+    )
+    print(
+        f"RATIO old/new: forces {t_fo / t_f:.1f}x, masses {t_mo / t_m:.2f}x, whole workload "
+        f"{(t_fo + t_mo) / (t_f + t_m):.2f}x"
+    )
+    print(
+        f"target whole workload <= 2 s: {'met' if t_f + t_m <= 2.0 else 'NOT met'} "
+        f"({t_f + t_m:.2f} s)"
+    )
+
+
+if __name__ == "__main__":
+    main()
