@@ -73,7 +73,9 @@ def test_signs_and_shapes():
     assert s.daf[0] == pytest.approx(r.daf, rel=1e-12)
     assert s.acc_max[0] == pytest.approx(r.acc_max, rel=1e-12)
     assert s.contact_min[0] == pytest.approx(np.nanmin(r.contact_force[:, forced]), rel=1e-12)
-    assert r.acc_max == pytest.approx(np.max(np.abs(r.acc_mid[forced])), rel=1e-12)
+    # acc_max is refined between nodes (quartic through 5 nodes): at least the node maximum
+    node_max = np.max(np.abs(r.acc_mid[forced]))
+    assert node_max <= r.acc_max <= node_max * (1 + 2e-3)
 
 
 def test_midspan_acceleration_is_second_derivative_of_deflection():
