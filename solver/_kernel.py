@@ -829,3 +829,212 @@ def n_nodes(x, span, speed, h_target, tail_time):
     for p in range(ns.shape[0]):
         total += ns[p]
     return total
+
+
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
+def _shapes_at(s, x, klo, khi, n, amp, kk, mass, g, phi, dphi, A, C, F, Lf):
+    """Shape values and the modal matrices of Eq. (10)-(17) at leading-axle distance s.
+
+    phi[a, i] = w_i(X_k), dphi[a, i] = w_i'(X_k) for the axles k = klo + a on the span
+    (X_k = s - x_k); A = sum_k M_k phi_k phi_k^T, C = sum_k M_k phi_k dphi_k^T, F = g sum_k M_k
+    phi_k; Lf = Cholesky factor of I + A (lower).  Speed-independent: shared by a batch.
+    """
+    m = khi - klo + 1
+    for a in range(m):
+        th = kk[0] * (s - x[klo + a])
+        s1 = math.sin(th)
+        c1 = math.cos(th)
+        sv = s1
+        cv = c1
+        for i in range(n):
+            phi[a, i] = amp * sv
+            dphi[a, i] = amp * kk[i] * cv
+            sv, cv = sv * c1 + cv * s1, cv * c1 - sv * s1
+    for i in range(n):
+        f = 0.0
+        for a in range(m):
+            f += mass[klo + a] * phi[a, i]
+        F[i] = g * f
+        for j in range(n):
+            acc = 0.0
+            acc2 = 0.0
+            for a in range(m):
+                mk = mass[klo + a]
+                acc += mk * phi[a, i] * phi[a, j]
+                acc2 += mk * phi[a, i] * dphi[a, j]
+            A[i, j] = acc
+            C[i, j] = acc2
+            Lf[i, j] = acc + (1.0 if i == j else 0.0)
+    _chol(Lf, n)
+
+
+@njit(
+    cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True, inline="always"
+)
+def _batch_rhs(n, v, q, qd, out, omega2, damp, kk2, A, C, F, Lf):
+    """q'' of one speed from the shared matrices: (I + A) q'' = b0 + F - 2 v C q' + v^2 A k^2 q."""
+    for i in range(n):
+        acc = F[i] - damp[i] * qd[i] - omega2[i] * q[i]
+        for j in range(n):
+            acc += -2.0 * v * C[i, j] * qd[j] + v * v * A[i, j] * kk2[j] * q[j]
+        out[i] = acc
+    _chol_solve(Lf, n, out)
+
+
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
+def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
+    """Moving masses, several speeds in lock-step in distance.  Returns (w_max, acc_max,
+    contact_min), arrays over ``speeds``; same definitions as ``run`` (forced phase only).
+
+    All speeds step through the same positions s = v t of the leading axle (pieces between the
+    entry/exit distances x_k and x_k + l, steps <= ds_target), so the mode shapes at the axles and
+    the modal matrices of Eq. (10)-(17) with their Cholesky factor are computed once per RK4
+    stage position for the whole batch; each speed then advances by classical RK4 in time with
+    h = ds / v (the paper's M q'' + C q' + K q = F form, K = v^2 x the A k^2 term).  ds_target
+    must be <= v h_target(v) for every speed of the batch (solver.core picks it).
+    """
+    N = x.shape[0]
+    G = speeds.shape[0]
+    s_a, s_b, ns, klo_a, khi_a, n_forced = pieces(x, span, 1.0, ds_target, 0.0)
+    mmax = 1
+    for p in range(n_forced):
+        mmax = max(mmax, khi_a[p] - klo_a[p] + 1)
+    amp = math.sqrt(2.0 / (rhoA * span))
+    kk = np.empty(n)
+    kk2 = np.empty(n)
+    omega2 = np.empty(n)
+    damp = np.empty(n)
+    wmid = np.empty(n)
+    for i in range(n):
+        kk[i] = (i + 1) * math.pi / span
+        kk2[i] = kk[i] * kk[i]
+        omega2[i] = omega[i] * omega[i]
+        damp[i] = 2.0 * zeta * omega[i]
+        rem = (i + 1) % 4
+        wmid[i] = amp * (1.0 if rem == 1 else (-1.0 if rem == 3 else 0.0))
+    phi0 = np.empty((mmax, n))
+    dphi0 = np.empty((mmax, n))
+    phi1 = np.empty((mmax, n))
+    dphi1 = np.empty((mmax, n))
+    A0 = np.empty((n, n))
+    C0 = np.empty((n, n))
+    F0 = np.empty(n)
+    L0 = np.empty((n, n))
+    A1 = np.empty((n, n))
+    C1 = np.empty((n, n))
+    F1 = np.empty(n)
+    L1 = np.empty((n, n))
+    q = np.zeros((G, n))
+    qd = np.zeros((G, n))
+    qdd = np.zeros((G, n))
+    k1 = np.empty(n)
+    tq = np.empty(n)
+    tv = np.empty(n)
+    sq = np.empty(n)
+    sv = np.empty(n)
+    w_max = np.zeros(G)
+    acc_max = np.zeros(G)
+    c_min = np.full(G, np.inf)
+    w_prev = np.zeros(G)
+    d_prev = np.zeros(G)
+    abuf = np.zeros((G, 5))
+    fb = np.empty(5)
+    node = 0
+    for p in range(n_forced):
+        klo = klo_a[p]
+        khi = khi_a[p]
+        m = khi - klo + 1
+        nst = ns[p]
+        ds = (s_b[p] - s_a[p]) / nst
+        nbuf = 0
+        _shapes_at(s_a[p], x, klo, khi, n, amp, kk, mass, g, phi0, dphi0, A0, C0, F0, L0)
+        for st in range(nst + 1):
+            s = s_a[p] + st * ds
+            # node outputs (stage 1 of the next step) for every speed
+            for b in range(G):
+                v = speeds[b]
+                for i in range(n):
+                    tq[i] = q[b, i]
+                    tv[i] = qd[b, i]
+                _batch_rhs(n, v, tq, tv, k1, omega2, damp, kk2, A0, C0, F0, L0)
+                wm = 0.0
+                wd = 0.0
+                am = 0.0
+                for i in range(n):
+                    qdd[b, i] = k1[i]
+                    wm += wmid[i] * q[b, i]
+                    wd += wmid[i] * qd[b, i]
+                    am += wmid[i] * k1[i]
+                if not (node > 0 and st == 0):
+                    if node > 0 and d_prev[b] > 0.0 and wd <= 0.0:
+                        hm = _hermite_max(w_prev[b], d_prev[b], wm, wd, ds / v)
+                        if hm > w_max[b]:
+                            w_max[b] = hm
+                    if wm > w_max[b]:
+                        w_max[b] = wm
+                    if abs(am) > acc_max[b]:
+                        acc_max[b] = abs(am)
+                    for e in range(4):
+                        abuf[b, e] = abuf[b, e + 1]
+                    abuf[b, 4] = am
+                    if (
+                        nbuf >= 4
+                        and abs(abuf[b, 2]) >= abs(abuf[b, 1])
+                        and abs(abuf[b, 2]) >= abs(abuf[b, 3])
+                        and abs(abuf[b, 2]) > 0.5 * acc_max[b]
+                    ):
+                        for e in range(5):
+                            fb[e] = abuf[b, e]
+                        ap = _quartic_peak(fb)
+                        if ap > acc_max[b]:
+                            acc_max[b] = ap
+                # contact forces P_k = M_k (g - phi.q'' - 2 v dphi.q' + v^2 k^2 phi.q)
+                for a in range(m):
+                    wdd = 0.0
+                    for i in range(n):
+                        wdd += (
+                            phi0[a, i] * (k1[i] - v * v * kk2[i] * q[b, i])
+                            + 2.0 * v * dphi0[a, i] * qd[b, i]
+                        )
+                    pk = mass[klo + a] * (g - wdd)
+                    if pk < c_min[b]:
+                        c_min[b] = pk
+                w_prev[b] = wm
+                d_prev[b] = wd
+            if not (node > 0 and st == 0):
+                nbuf += 1
+            if st == nst:
+                break
+            node += 1
+            _shapes_at(s + 0.5 * ds, x, klo, khi, n, amp, kk, mass, g, phi1, dphi1, A1, C1, F1, L1)
+            # the end position overwrites the start's (its node outputs are done)
+            _shapes_at(s + ds, x, klo, khi, n, amp, kk, mass, g, phi0, dphi0, A0, C0, F0, L0)
+            for b in range(G):
+                v = speeds[b]
+                h = ds / v
+                h2 = 0.5 * h
+                for i in range(n):
+                    sq[i] = qd[b, i]
+                    sv[i] = qdd[b, i]
+                    tq[i] = q[b, i] + h2 * qd[b, i]
+                    tv[i] = qd[b, i] + h2 * qdd[b, i]
+                _batch_rhs(n, v, tq, tv, k1, omega2, damp, kk2, A1, C1, F1, L1)
+                for i in range(n):
+                    sq[i] += 2.0 * tv[i]
+                    sv[i] += 2.0 * k1[i]
+                    vv = tv[i]
+                    tq[i] = q[b, i] + h2 * vv
+                    tv[i] = qd[b, i] + h2 * k1[i]
+                _batch_rhs(n, v, tq, tv, k1, omega2, damp, kk2, A1, C1, F1, L1)
+                for i in range(n):
+                    sq[i] += 2.0 * tv[i]
+                    sv[i] += 2.0 * k1[i]
+                    vv = tv[i]
+                    tq[i] = q[b, i] + h * vv
+                    tv[i] = qd[b, i] + h * k1[i]
+                _batch_rhs(n, v, tq, tv, k1, omega2, damp, kk2, A0, C0, F0, L0)
+                h6 = h / 6.0
+                for i in range(n):
+                    q[b, i] += h6 * (sq[i] + tv[i])
+                    qd[b, i] += h6 * (sv[i] + k1[i])
+    return w_max, acc_max, c_min

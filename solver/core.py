@@ -634,21 +634,70 @@ def simulate(
     )
 
 
+#: Moving-mass sweeps: speeds sorted and cut into lock-step batches of at most _BATCH_MAX speeds
+#: spanning at most a factor _BATCH_SPREAD (the batch steps at the distance step of its slowest
+#: member, so faster members take up to this factor more steps than alone).
+_BATCH_SPREAD = 1.06
+_BATCH_MAX = 48
+#: Lock-step batches only below this many modes (their per-speed cost grows as n^2).
+_BATCH_MODES = 10
+
+
+def _batches(s, flat):
+    """Index arrays of the lock-step batches of ``flat`` (independent of the thread count)."""
+    order = np.argsort(flat, kind="stable")
+    out = []
+    start = 0
+    for j in range(1, order.size + 1):
+        if (
+            j == order.size
+            or flat[order[j]] > _BATCH_SPREAD * flat[order[start]]
+            or j - start >= _BATCH_MAX
+        ):
+            out.append(order[start:j])
+            start = j
+    return out
+
+
 def _run_speeds(s, flat, workers=None):
-    """(w_max, acc_max, contact_min) for the 1-D speeds ``flat``: the GIL-free kernel, one call
-    per speed, on interleaved subsets of the speeds, one per thread (in this thread if one)."""
+    """(w_max, acc_max, contact_min) for the 1-D speeds ``flat`` on ``workers`` threads.
+
+    Moving masses (n_modes <= _BATCH_MODES, two or more speeds): lock-step batches
+    (_kernel.run_mass_batch: mode shapes and modal matrices shared per RK4 stage position, step in
+    distance ds = min over the batch of v h_target(v)).  Otherwise one GIL-free kernel call per
+    speed.  Work items are spread over the threads interleaved; a lone item runs in this thread.
+    """
     nv = flat.size
     wmax = np.empty(nv)
     amax = np.empty(nv)
     cmin = np.empty(nv)
-    nth = _workers(workers, nv)
+    if s.code == _k.MODEL_MASS and s.n <= _BATCH_MODES and nv > 1:
+        items = _batches(s, flat)
 
-    def part(j):
-        for i in range(j, nv, nth):
+        def do(idx):
+            v = np.ascontiguousarray(flat[idx])
+            ds = min(float(u) * s.h_target(float(u)) for u in v)
+            w_, a_, c_ = _k.run_mass_batch(
+                s.n, s.x, s.span, s.rhoA, s.omega, s.zeta, s.masses, s.g, v, ds
+            )
+            wmax[idx] = w_
+            amax[idx] = a_
+            cmin[idx] = c_
+    else:
+        items = [np.array([i]) for i in range(nv)]
+
+        def do(idx):
+            i = int(idx[0])
             v = float(flat[i])
             wmax[i], amax[i], cmin[i] = _one(s, v, s.h_target(v))
 
-    _parallel(part, nv, nth)
+    nth = _workers(workers, len(items))
+
+    def part(j):
+        for m in range(j, len(items), nth):
+            do(items[m])
+
+    _parallel(part, len(items), nth)
     return wmax, amax, cmin
 
 
