@@ -82,6 +82,13 @@ def run_new(speeds, model, **extra):
     return out, time.perf_counter() - t
 
 
+def cpu_one_thread(fn):
+    """CPU seconds of fn() run in this thread only (robust on a shared, loaded machine)."""
+    t = time.thread_time()
+    fn()
+    return time.thread_time() - t
+
+
 def run_legacy(speeds, model, trains=TRAINS):
     """Pre-change fixed-step RK4 at 24 steps/period: {train: (daf, acc)} and the wall time.
 
@@ -121,6 +128,28 @@ def run_legacy(speeds, model, trains=TRAINS):
             list(pool.map(part, range(nth)))
         out[i] = (w / s.w_stat, a)
     return out, time.perf_counter() - t
+
+
+def legacy_serial(i, speeds, model):
+    k = kw(i)
+    s = core._setup(
+        k["EI"],
+        k["rhoA"],
+        k["span"],
+        None,
+        None,
+        None,
+        k["axle_positions"],
+        k["axle_masses"],
+        model,
+        3,
+        0.0,
+        24,
+        None,
+        0.0,
+        G,
+    )
+    return [core._legacy_rk4(s, float(v)) for v in speeds]
 
 
 def err(a, b):
@@ -190,8 +219,22 @@ def main():
         f"  old forces: DAF error {e_ofd:.1e}, acceleration {e_ofa:.1e}; old masses: DAF "
         f"error {e_omd:.1e} (same references)"
     )
+    # single-thread CPU time of both on the same passages (robust to other load on the machine)
+    c_fn = cpu_one_thread(
+        lambda: [solver.sweep(**kw(i), speeds=speeds, model="force", workers=1) for i in TRAINS]
+    )
+    c_mn = cpu_one_thread(
+        lambda: [solver.sweep(**kw(i), speeds=speeds, model="mass", workers=1) for i in TRAINS]
+    )
+    c_fo = cpu_one_thread(lambda: [legacy_serial(i, speeds, "force") for i in TRAINS])
+    c_mo = cpu_one_thread(lambda: [legacy_serial(i, speeds, "mass") for i in TRAINS])
     print(
-        f"RATIO old/new: forces {t_fo / t_f:.1f}x, masses {t_mo / t_m:.2f}x, whole workload "
+        f"CPU, one thread: new forces {c_fn:.2f} s + masses {c_mn:.2f} s = {c_fn + c_mn:.2f} s; "
+        f"old forces {c_fo:.2f} s + masses {c_mo:.2f} s; ratio old/new forces "
+        f"{c_fo / c_fn:.1f}x, masses {c_mo / c_mn:.2f}x, whole {(c_fo + c_mo) / (c_fn + c_mn):.2f}x"
+    )
+    print(
+        f"RATIO (wall) old/new: forces {t_fo / t_f:.1f}x, masses {t_mo / t_m:.2f}x, whole workload "
         f"{(t_fo + t_mo) / (t_f + t_m):.2f}x"
     )
     print(

@@ -1,4 +1,8 @@
-"""Numba kernels: fixed-step RK4 over event pieces (private; see solver.core for the contract).
+"""Numba kernels over event pieces (private; see solver.core for the contract).
+
+run: fixed-step RK4, one speed (masses, oscillators; forces for the benchmark's old path).
+run_force: moving forces, exact per-mode one-step maps.  run_mass_batch: moving masses, several
+speeds in lock-step in distance, modal-matrix form (Eq. 9-17) shared per stage position.
 
 Sign convention inside the kernels is the public one: modal coordinates q_i are such that
 W(x, t) = sum_i q_i(t) w_i(x) is the deflection positive DOWNWARD.  The paper (Eq. 1-22) uses
@@ -13,8 +17,10 @@ equivalent "contact force" form, which is algebraically identical (Woodbury iden
     P_k = M (g - eta * Wdd_k),            Wdd_k = w(X_k).q'' + 2 v w'(X_k).q' + v^2 w''(X_k).q
 
 (Eq. 1 and Eq. 8 with constant v).  Eliminating q'' gives an m x m SPD system for the contact forces
-of the m masses on the span:  (I + eta M G) P = M (g - eta (r + Phi^T b0)),  G_kl = w(X_k).w(X_l),
-r_k = 2 v w'(X_k).q' + v^2 w''(X_k).q.  With eta = 0 (moving force) G drops out and P_k = M g.
+of the m masses on the span:  (diag(1/M_k) + G) P = g - (r + Phi^T b0),  G_kl = w(X_k).w(X_l),
+r_k = 2 v w'(X_k).q' + v^2 w''(X_k).q; with more axles than modes (m > n) the n x n modal
+system (I + Phi^T M Phi) q'' = b0 + Phi^T M (g - r) is solved instead.  With eta = 0 (moving
+force) G drops out and P_k = M_k g.
 
 Model codes: 0 = moving force (eta = 0), 1 = moving mass (eta = 1), 2 = moving oscillator.
 """
@@ -837,7 +843,8 @@ def _shapes_at(s, x, klo, khi, n, amp, kk, mass, g, phi, dphi, A, C, F, Lf):
 
     phi[a, i] = w_i(X_k), dphi[a, i] = w_i'(X_k) for the axles k = klo + a on the span
     (X_k = s - x_k); A = sum_k M_k phi_k phi_k^T, C = sum_k M_k phi_k dphi_k^T, F = g sum_k M_k
-    phi_k; Lf = Cholesky factor of I + A (lower).  Speed-independent: shared by a batch.
+    phi_k, returned as A k^2 (A_ij k_j^2) and -2 C; Lf = Cholesky factor of I + A (lower) with
+    its diagonal replaced by the reciprocals.  Speed-independent: shared by a batch.
     """
     m = khi - klo + 1
     for a in range(m):
@@ -862,23 +869,37 @@ def _shapes_at(s, x, klo, khi, n, amp, kk, mass, g, phi, dphi, A, C, F, Lf):
                 mk = mass[klo + a]
                 acc += mk * phi[a, i] * phi[a, j]
                 acc2 += mk * phi[a, i] * dphi[a, j]
-            A[i, j] = acc
-            C[i, j] = acc2
+            A[i, j] = acc * kk[j] * kk[j]  # A k^2 (stiffness term of Eq. 15, over v^2)
+            C[i, j] = -2.0 * acc2  # (damping term of Eq. 13, over v)
             Lf[i, j] = acc + (1.0 if i == j else 0.0)
     _chol(Lf, n)
+    for i in range(n):
+        Lf[i, i] = 1.0 / Lf[i, i]  # reciprocal diagonal, for _batch_rhs
 
 
 @njit(
     cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True, inline="always"
 )
 def _batch_rhs(n, v, q, qd, out, omega2, damp, kk2, A, C, F, Lf):
-    """q'' of one speed from the shared matrices: (I + A) q'' = b0 + F - 2 v C q' + v^2 A k^2 q."""
+    """q'' of one speed from the shared matrices: (I + A) q'' = b0 + F - 2 v C q' + v^2 A k^2 q
+    (A, C as returned by _shapes_at: A k^2 and -2 C; Lf with reciprocal diagonal)."""
     for i in range(n):
-        acc = F[i] - damp[i] * qd[i] - omega2[i] * q[i]
+        c = 0.0
+        k = 0.0
         for j in range(n):
-            acc += -2.0 * v * C[i, j] * qd[j] + v * v * A[i, j] * kk2[j] * q[j]
-        out[i] = acc
-    _chol_solve(Lf, n, out)
+            c += C[i, j] * qd[j]
+            k += A[i, j] * q[j]
+        out[i] = F[i] - damp[i] * qd[i] - omega2[i] * q[i] + v * (c + v * k)
+    for a in range(n):
+        acc = out[a]
+        for e in range(a):
+            acc -= Lf[a, e] * out[e]
+        out[a] = acc * Lf[a, a]
+    for a in range(n - 1, -1, -1):
+        acc = out[a]
+        for e in range(a + 1, n):
+            acc -= Lf[e, a] * out[e]
+        out[a] = acc * Lf[a, a]
 
 
 @njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
@@ -893,7 +914,6 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
     h = ds / v (the paper's M q'' + C q' + K q = F form, K = v^2 x the A k^2 term).  ds_target
     must be <= v h_target(v) for every speed of the batch (solver.core picks it).
     """
-    N = x.shape[0]
     G = speeds.shape[0]
     s_a, s_b, ns, klo_a, khi_a, n_forced = pieces(x, span, 1.0, ds_target, 0.0)
     mmax = 1

@@ -19,13 +19,18 @@ UNIT / SIGN CONTRACT (holds for every public function and result of this package
   w_n = w_mid / W_stat, DAF = max w_n over the forced phase (paper Sec. 4 for equal axles).
 
 Numerics: mass-normalised modes w_i = sqrt(2/(rhoA l)) sin(i pi x/l), omega_i = (i pi/l)^2
-sqrt(EI/rhoA) (paper Sec. 4).  Moving forces: exact per mode (the load of each mode is one
-harmonic between events; exact one-step maps, no truncation error).  Masses and oscillators:
-classical RK4 with a fixed number of steps per piece between the
-sorted entry/exit event times (the coefficient matrices of Eq. 9 are continuous but have kinks
-there), step <= T_top / steps_per_period, T_top = period of the highest mode included (or of the
-suspension, if faster).  The DAF maximum between nodes is refined with the cubic Hermite
-interpolant through (w_mid, dw_mid/dt), so sampling does not limit its accuracy.
+sqrt(EI/rhoA) (paper Sec. 4).  The passage is cut into pieces between the sorted entry/exit
+event times x_k/v and (x_k + l)/v (the coefficient matrices of Eq. 9 are continuous but have
+kinks there), each piece into equal steps <= T_top / steps_per_period, T_top = period of the
+highest mode included (or of the suspension, if faster).
+* Moving forces: exact per mode (between events the load of each mode is one harmonic; exact
+  one-step maps, no truncation error; the step only sets the sampling).
+* Masses and oscillators: classical RK4; for long passages the steps per period grow with the
+  number of periods (_rk4_steps_per_period) to keep the DAF error < 1e-4.  Moving-mass sweeps
+  run speeds in lock-step batches stepping in distance (shared shapes and modal matrices).
+The DAF maximum between nodes is refined with the cubic Hermite interpolant through (w_mid,
+dw_mid/dt); the acceleration peak with (acc, jerk) for forces and a quartic through 5 nodes for
+the RK4 models; contact_min is taken at nodes.
 """
 
 from __future__ import annotations
@@ -91,7 +96,7 @@ class SimulationResult:
     daf           w_max / W_stat (Hermite-refined maximum; paper Sec. 4 for equal axles)
     w_max         max midspan deflection over the forced phase (Hermite-refined), m
     acc_max       max |acc_mid| over the forced phase, m/s^2 (force model: Hermite-refined from
-                  the exact jerk; mass/oscillator: at nodes)
+                  the exact jerk; mass/oscillator: quartic through 5 nodes around the peak)
     contact_min   min contact force of any axle on the span (at nodes), N
     t_forced_end  (x_(N-1) + l)/v, s
     w_stat        M_max g l^3/(48 EI) with M_max the HEAVIEST axle mass, m
@@ -111,7 +116,7 @@ class SimulationResult:
     speed: float
     model: str
     n_modes: int
-    steps_per_period: int
+    steps_per_period: int  # as requested; RK4 models may use more (_rk4_steps_per_period)
     w_max: float
 
 

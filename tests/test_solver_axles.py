@@ -245,3 +245,18 @@ def test_estimate_work_matches_a_simulation(model):
         estimate_work(EI, RHOA, L, [0.0, -1.0], [60.0], 3)
     big = estimate_work(EI, RHOA, L, x, [0.05], 50)
     assert big.steps > MAX_STEPS
+
+
+@pytest.mark.parametrize("zeta", [0.0, 0.02])
+def test_lock_step_mass_batches_match_single_passages(zeta):
+    # sweep batches moving-mass speeds (shared distance steps, step <= each speed's own);
+    # simulate runs each passage alone: DAF and accelerations agree to solver accuracy
+    x, P = hslm_a(6)
+    kw = dict(**BEAM, axle_positions=x, axle_masses=P / G, damping=zeta)
+    v = np.linspace(40.0, 75.0, 9)
+    s = sweep(**kw, speeds=v)
+    for i, vi in enumerate(v):
+        r = simulate(**kw, speed=float(vi), keep_axle_histories=False)
+        assert s.daf[i] == pytest.approx(r.daf, rel=2e-5)
+        assert s.acc_max[i] == pytest.approx(r.acc_max, rel=2e-3)
+        assert s.contact_min[i] == pytest.approx(r.contact_min, rel=2e-2)
