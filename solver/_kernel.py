@@ -880,26 +880,37 @@ def _shapes_at(s, x, klo, khi, n, amp, kk, mass, g, phi, dphi, A, C, F, Lf):
 @njit(
     cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True, inline="always"
 )
-def _batch_rhs(n, v, q, qd, out, omega2, damp, kk2, A, C, F, Lf):
-    """q'' of one speed from the shared matrices: (I + A) q'' = b0 + F - 2 v C q' + v^2 A k^2 q
-    (A, C as returned by _shapes_at: A k^2 and -2 C; Lf with reciprocal diagonal)."""
+def _batch_rhs(n, G, v, v2, q, qd, out, omega2, damp, A, C, F, Lf):
+    """q'' of every speed of a batch from the shared matrices (arrays (n, G), speeds innermost):
+    (I + A) q'' = b0 + F - 2 v C q' + v^2 A k^2 q (A, C as returned by _shapes_at: A k^2 and
+    -2 C; Lf with reciprocal diagonal)."""
     for i in range(n):
-        c = 0.0
-        k = 0.0
+        fi = F[i]
+        di = damp[i]
+        oi = omega2[i]
+        for b in range(G):
+            out[i, b] = fi - di * qd[i, b] - oi * q[i, b]
         for j in range(n):
-            c += C[i, j] * qd[j]
-            k += A[i, j] * q[j]
-        out[i] = F[i] - damp[i] * qd[i] - omega2[i] * q[i] + v * (c + v * k)
+            c = C[i, j]
+            a = A[i, j]
+            for b in range(G):
+                out[i, b] += v[b] * c * qd[j, b] + v2[b] * a * q[j, b]
     for a in range(n):
-        acc = out[a]
         for e in range(a):
-            acc -= Lf[a, e] * out[e]
-        out[a] = acc * Lf[a, a]
+            lae = Lf[a, e]
+            for b in range(G):
+                out[a, b] -= lae * out[e, b]
+        d = Lf[a, a]
+        for b in range(G):
+            out[a, b] *= d
     for a in range(n - 1, -1, -1):
-        acc = out[a]
         for e in range(a + 1, n):
-            acc -= Lf[e, a] * out[e]
-        out[a] = acc * Lf[a, a]
+            lea = Lf[e, a]
+            for b in range(G):
+                out[a, b] -= lea * out[e, b]
+        d = Lf[a, a]
+        for b in range(G):
+            out[a, b] *= d
 
 
 @njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
@@ -911,7 +922,8 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
     entry/exit distances x_k and x_k + l, steps <= ds_target), so the mode shapes at the axles and
     the modal matrices of Eq. (10)-(17) with their Cholesky factor are computed once per RK4
     stage position for the whole batch; each speed then advances by classical RK4 in time with
-    h = ds / v (the paper's M q'' + C q' + K q = F form, K = v^2 x the A k^2 term).  ds_target
+    h = ds / v (the paper's M q'' + C q' + K q = F form, K = v^2 x the A k^2 term).  State arrays
+    are (n, G) with the speeds innermost, so the per-speed arithmetic vectorises.  ds_target
     must be <= v h_target(v) for every speed of the batch (solver.core picks it).
     """
     G = speeds.shape[0]
@@ -944,20 +956,30 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
     C1 = np.empty((n, n))
     F1 = np.empty(n)
     L1 = np.empty((n, n))
-    q = np.zeros((G, n))
-    qd = np.zeros((G, n))
-    qdd = np.zeros((G, n))
-    k1 = np.empty(n)
-    tq = np.empty(n)
-    tv = np.empty(n)
-    sq = np.empty(n)
-    sv = np.empty(n)
+    v = np.empty(G)
+    v2 = np.empty(G)
+    for b in range(G):
+        v[b] = speeds[b]
+        v2[b] = speeds[b] * speeds[b]
+    hh = np.empty(G)
+    q = np.zeros((n, G))
+    qd = np.zeros((n, G))
+    qdd = np.zeros((n, G))
+    k1 = np.empty((n, G))
+    tq = np.empty((n, G))
+    tv = np.empty((n, G))
+    sq = np.empty((n, G))
+    sv = np.empty((n, G))
+    wm = np.empty(G)
+    wd = np.empty(G)
+    am = np.empty(G)
+    wdd = np.empty(G)
     w_max = np.zeros(G)
     acc_max = np.zeros(G)
     c_min = np.full(G, np.inf)
     w_prev = np.zeros(G)
     d_prev = np.zeros(G)
-    abuf = np.zeros((G, 5))
+    abuf = np.zeros((5, G))
     fb = np.empty(5)
     node = 0
     for p in range(n_forced):
@@ -966,95 +988,103 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
         m = khi - klo + 1
         nst = ns[p]
         ds = (s_b[p] - s_a[p]) / nst
+        for b in range(G):
+            hh[b] = ds / v[b]
         nbuf = 0
         _shapes_at(s_a[p], x, klo, khi, n, amp, kk, mass, g, phi0, dphi0, A0, C0, F0, L0)
         for st in range(nst + 1):
             s = s_a[p] + st * ds
             # node outputs (stage 1 of the next step) for every speed
+            _batch_rhs(n, G, v, v2, q, qd, qdd, omega2, damp, A0, C0, F0, L0)
             for b in range(G):
-                v = speeds[b]
-                for i in range(n):
-                    tq[i] = q[b, i]
-                    tv[i] = qd[b, i]
-                _batch_rhs(n, v, tq, tv, k1, omega2, damp, kk2, A0, C0, F0, L0)
-                wm = 0.0
-                wd = 0.0
-                am = 0.0
-                for i in range(n):
-                    qdd[b, i] = k1[i]
-                    wm += wmid[i] * q[b, i]
-                    wd += wmid[i] * qd[b, i]
-                    am += wmid[i] * k1[i]
-                if not (node > 0 and st == 0):
-                    if node > 0 and d_prev[b] > 0.0 and wd <= 0.0:
-                        hm = _hermite_max(w_prev[b], d_prev[b], wm, wd, ds / v)
+                wm[b] = 0.0
+                wd[b] = 0.0
+                am[b] = 0.0
+            for i in range(n):
+                wi = wmid[i]
+                for b in range(G):
+                    wm[b] += wi * q[i, b]
+                    wd[b] += wi * qd[i, b]
+                    am[b] += wi * qdd[i, b]
+            counted = not (node > 0 and st == 0)
+            if counted:
+                for e in range(4):
+                    for b in range(G):
+                        abuf[e, b] = abuf[e + 1, b]
+                for b in range(G):
+                    abuf[4, b] = am[b]
+                for b in range(G):
+                    if node > 0 and d_prev[b] > 0.0 and wd[b] <= 0.0:
+                        hm = _hermite_max(w_prev[b], d_prev[b], wm[b], wd[b], hh[b])
                         if hm > w_max[b]:
                             w_max[b] = hm
-                    if wm > w_max[b]:
-                        w_max[b] = wm
-                    if abs(am) > acc_max[b]:
-                        acc_max[b] = abs(am)
-                    for e in range(4):
-                        abuf[b, e] = abuf[b, e + 1]
-                    abuf[b, 4] = am
+                    if wm[b] > w_max[b]:
+                        w_max[b] = wm[b]
+                    if abs(am[b]) > acc_max[b]:
+                        acc_max[b] = abs(am[b])
                     if (
                         nbuf >= 4
-                        and abs(abuf[b, 2]) >= abs(abuf[b, 1])
-                        and abs(abuf[b, 2]) >= abs(abuf[b, 3])
-                        and abs(abuf[b, 2]) > 0.5 * acc_max[b]
+                        and abs(abuf[2, b]) >= abs(abuf[1, b])
+                        and abs(abuf[2, b]) >= abs(abuf[3, b])
+                        and abs(abuf[2, b]) > 0.5 * acc_max[b]
                     ):
                         for e in range(5):
-                            fb[e] = abuf[b, e]
+                            fb[e] = abuf[e, b]
                         ap = _quartic_peak(fb)
                         if ap > acc_max[b]:
                             acc_max[b] = ap
-                # contact forces P_k = M_k (g - phi.q'' - 2 v dphi.q' + v^2 k^2 phi.q)
-                for a in range(m):
-                    wdd = 0.0
-                    for i in range(n):
-                        wdd += (
-                            phi0[a, i] * (k1[i] - v * v * kk2[i] * q[b, i])
-                            + 2.0 * v * dphi0[a, i] * qd[b, i]
-                        )
-                    pk = mass[klo + a] * (g - wdd)
+                nbuf += 1
+            # contact forces P_k = M_k (g - phi.q'' - 2 v dphi.q' + v^2 k^2 phi.q)
+            for a in range(m):
+                for b in range(G):
+                    wdd[b] = 0.0
+                for i in range(n):
+                    p0 = phi0[a, i]
+                    d0 = 2.0 * dphi0[a, i]
+                    pk2 = p0 * kk2[i]
+                    for b in range(G):
+                        wdd[b] += p0 * qdd[i, b] - v2[b] * pk2 * q[i, b] + v[b] * d0 * qd[i, b]
+                mk = mass[klo + a]
+                for b in range(G):
+                    pk = mk * (g - wdd[b])
                     if pk < c_min[b]:
                         c_min[b] = pk
-                w_prev[b] = wm
-                d_prev[b] = wd
-            if not (node > 0 and st == 0):
-                nbuf += 1
+            for b in range(G):
+                w_prev[b] = wm[b]
+                d_prev[b] = wd[b]
             if st == nst:
                 break
             node += 1
             _shapes_at(s + 0.5 * ds, x, klo, khi, n, amp, kk, mass, g, phi1, dphi1, A1, C1, F1, L1)
             # the end position overwrites the start's (its node outputs are done)
             _shapes_at(s + ds, x, klo, khi, n, amp, kk, mass, g, phi0, dphi0, A0, C0, F0, L0)
-            for b in range(G):
-                v = speeds[b]
-                h = ds / v
-                h2 = 0.5 * h
-                for i in range(n):
-                    sq[i] = qd[b, i]
-                    sv[i] = qdd[b, i]
-                    tq[i] = q[b, i] + h2 * qd[b, i]
-                    tv[i] = qd[b, i] + h2 * qdd[b, i]
-                _batch_rhs(n, v, tq, tv, k1, omega2, damp, kk2, A1, C1, F1, L1)
-                for i in range(n):
-                    sq[i] += 2.0 * tv[i]
-                    sv[i] += 2.0 * k1[i]
-                    vv = tv[i]
-                    tq[i] = q[b, i] + h2 * vv
-                    tv[i] = qd[b, i] + h2 * k1[i]
-                _batch_rhs(n, v, tq, tv, k1, omega2, damp, kk2, A1, C1, F1, L1)
-                for i in range(n):
-                    sq[i] += 2.0 * tv[i]
-                    sv[i] += 2.0 * k1[i]
-                    vv = tv[i]
-                    tq[i] = q[b, i] + h * vv
-                    tv[i] = qd[b, i] + h * k1[i]
-                _batch_rhs(n, v, tq, tv, k1, omega2, damp, kk2, A0, C0, F0, L0)
-                h6 = h / 6.0
-                for i in range(n):
-                    q[b, i] += h6 * (sq[i] + tv[i])
-                    qd[b, i] += h6 * (sv[i] + k1[i])
+            for i in range(n):
+                for b in range(G):
+                    h2 = 0.5 * hh[b]
+                    sq[i, b] = qd[i, b]
+                    sv[i, b] = qdd[i, b]
+                    tq[i, b] = q[i, b] + h2 * qd[i, b]
+                    tv[i, b] = qd[i, b] + h2 * qdd[i, b]
+            _batch_rhs(n, G, v, v2, tq, tv, k1, omega2, damp, A1, C1, F1, L1)
+            for i in range(n):
+                for b in range(G):
+                    h2 = 0.5 * hh[b]
+                    sq[i, b] += 2.0 * tv[i, b]
+                    sv[i, b] += 2.0 * k1[i, b]
+                    tq[i, b] = q[i, b] + h2 * tv[i, b]
+                    tv[i, b] = qd[i, b] + h2 * k1[i, b]
+            _batch_rhs(n, G, v, v2, tq, tv, k1, omega2, damp, A1, C1, F1, L1)
+            for i in range(n):
+                for b in range(G):
+                    h = hh[b]
+                    sq[i, b] += 2.0 * tv[i, b]
+                    sv[i, b] += 2.0 * k1[i, b]
+                    tq[i, b] = q[i, b] + h * tv[i, b]
+                    tv[i, b] = qd[i, b] + h * k1[i, b]
+            _batch_rhs(n, G, v, v2, tq, tv, k1, omega2, damp, A0, C0, F0, L0)
+            for i in range(n):
+                for b in range(G):
+                    h6 = hh[b] / 6.0
+                    q[i, b] += h6 * (sq[i, b] + tv[i, b])
+                    qd[i, b] += h6 * (sv[i, b] + k1[i, b])
     return w_max, acc_max, c_min
