@@ -639,11 +639,13 @@ def simulate(
     )
 
 
-#: Moving-mass sweeps: speeds sorted and cut into lock-step batches of at most _BATCH_MAX speeds
-#: spanning at most a factor _BATCH_SPREAD (the batch steps at the distance step of its slowest
-#: member, so faster members take up to this factor more steps than alone).
-_BATCH_SPREAD = 1.06
-_BATCH_MAX = 48
+#: Moving-mass sweeps: speeds sorted and cut into lock-step batches of at most
+#: min(_BATCH_MAX, max(8, ceil(n_speeds / 4))) speeds (so that threads get work) spanning at most
+#: a factor _BATCH_SPREAD (the batch steps at the distance step of its slowest member, so faster
+#: members take up to this factor more steps than alone: 1.2 measured fastest on the HSLM-A
+#: workload, benchmarks/bench_trains.py).  The cut does not depend on the thread count.
+_BATCH_SPREAD = 1.2
+_BATCH_MAX = 128
 #: Lock-step batches only below this many modes (their per-speed cost grows as n^2).
 _BATCH_MODES = 10
 
@@ -651,13 +653,14 @@ _BATCH_MODES = 10
 def _batches(s, flat):
     """Index arrays of the lock-step batches of ``flat`` (independent of the thread count)."""
     order = np.argsort(flat, kind="stable")
+    cap = min(_BATCH_MAX, max(8, -(-order.size // 4)))
     out = []
     start = 0
     for j in range(1, order.size + 1):
         if (
             j == order.size
             or flat[order[j]] > _BATCH_SPREAD * flat[order[start]]
-            or j - start >= _BATCH_MAX
+            or j - start >= cap
         ):
             out.append(order[start:j])
             start = j
