@@ -290,14 +290,15 @@ def _hermite_max(w0, d0, w1, d1, h):
 
 
 @njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
-def _quartic_peak(f):
-    """|extremum| of the quartic through 5 equispaced samples f[0..4] near the middle one.
+def _quartic_peak(f, idx, lo, hi):
+    """|extremum| of the quartic through 5 equispaced samples f[0..4] (abscissae s = -2..2)
+    near sample idx, searched for s in [lo, hi].
 
     Used for the peak of the midspan acceleration between RK4 nodes (no jerk is available there):
     for a sinusoid sampled at 24 points per period the error is ~1e-5 of its amplitude, against
-    ~1e-2 for the largest node value.  Newton on p'(s) = 0 from the parabola's vertex, |s| <= 1.
+    ~1e-2 for the largest node value.  Newton on p'(s) = 0 from s = idx - 2.
     """
-    sg = 1.0 if f[2] >= 0.0 else -1.0
+    sg = 1.0 if f[idx] >= 0.0 else -1.0
     fm2 = sg * f[0]
     fm1 = sg * f[1]
     f0 = sg * f[2]
@@ -307,19 +308,49 @@ def _quartic_peak(f):
     d2 = (-fm2 + 16.0 * fm1 - 30.0 * f0 + 16.0 * f1 - f2) / 12.0
     d3 = (-fm2 + 2.0 * fm1 - 2.0 * f1 + f2) / 2.0
     d4 = fm2 - 4.0 * fm1 + 6.0 * f0 - 4.0 * f1 + f2
-    if d2 >= 0.0:
-        return f0  # not a maximum of the interpolant
-    x = -d1 / d2
-    for _ in range(4):
-        x = min(1.0, max(-1.0, x))
+    x = idx - 2.0
+    for _ in range(6):
         dp = d1 + x * (d2 + x * (0.5 * d3 + x * d4 / 6.0))
         ddp = d2 + x * (d3 + 0.5 * x * d4)
         if ddp >= 0.0:
             break
-        x -= dp / ddp
-    x = min(1.0, max(-1.0, x))
+        x = min(hi, max(lo, x - dp / ddp))
     val = f0 + x * (d1 + x * (0.5 * d2 + x * (d3 / 6.0 + x * d4 / 24.0)))
-    return max(val, f0)
+    return max(val, sg * f[idx])
+
+
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
+def _acc_refine(f, nbuf, last, acc_max):
+    """acc_max raised by the quartic peaks of the last 5 equal-step nodes f of a piece.
+
+    nbuf = nodes of this piece so far (incl. its first), last = f[4] is the piece's last node.
+    The middle node is checked every time; the two first (nbuf == 5) and two last (last) nodes
+    once, so that peaks next to an event are refined inside their own piece.
+    """
+    if nbuf < 5:
+        return acc_max
+    for idx in range(5):
+        if idx < 2 and nbuf != 5:
+            continue
+        if idx > 2 and not last:
+            continue
+        a = abs(f[idx])
+        if a <= 0.5 * acc_max:
+            continue
+        if idx > 0 and abs(f[idx - 1]) > a:
+            continue
+        if idx < 4 and abs(f[idx + 1]) > a:
+            continue
+        lo = -2.0 if idx < 2 else (-1.0 if idx == 2 else 0.0)
+        hi = 2.0 if idx > 2 else (1.0 if idx == 2 else 0.0)
+        if idx == 0:
+            hi = -1.0
+        if idx == 4:
+            lo = 1.0
+        ap = _quartic_peak(f, idx, lo, hi)
+        if ap > acc_max:
+            acc_max = ap
+    return acc_max
 
 
 @njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
@@ -481,15 +512,7 @@ def run(
                     abuf[e] = abuf[e + 1]
                 abuf[4] = am
                 nbuf += 1
-                if (
-                    nbuf >= 5
-                    and abs(abuf[2]) >= abs(abuf[1])
-                    and abs(abuf[2]) >= abs(abuf[3])
-                    and abs(abuf[2]) > 0.5 * acc_max
-                ):
-                    ap = _quartic_peak(abuf)
-                    if ap > acc_max:
-                        acc_max = ap
+                acc_max = _acc_refine(abuf, nbuf, st == nst, acc_max)
                 for k in range(klo, khi + 1):
                     if P[k] < c_min:
                         c_min = P[k]
@@ -1006,13 +1029,14 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
                     wm[b] += wi * q[i, b]
                     wd[b] += wi * qd[i, b]
                     am[b] += wi * qdd[i, b]
+            for e in range(4):
+                for b in range(G):
+                    abuf[e, b] = abuf[e + 1, b]
+            for b in range(G):
+                abuf[4, b] = am[b]
+            nbuf += 1
             counted = not (node > 0 and st == 0)
             if counted:
-                for e in range(4):
-                    for b in range(G):
-                        abuf[e, b] = abuf[e + 1, b]
-                for b in range(G):
-                    abuf[4, b] = am[b]
                 for b in range(G):
                     if node > 0 and d_prev[b] > 0.0 and wd[b] <= 0.0:
                         hm = _hermite_max(w_prev[b], d_prev[b], wm[b], wd[b], hh[b])
@@ -1022,18 +1046,11 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
                         w_max[b] = wm[b]
                     if abs(am[b]) > acc_max[b]:
                         acc_max[b] = abs(am[b])
-                    if (
-                        nbuf >= 4
-                        and abs(abuf[2, b]) >= abs(abuf[1, b])
-                        and abs(abuf[2, b]) >= abs(abuf[3, b])
-                        and abs(abuf[2, b]) > 0.5 * acc_max[b]
-                    ):
-                        for e in range(5):
-                            fb[e] = abuf[e, b]
-                        ap = _quartic_peak(fb)
-                        if ap > acc_max[b]:
-                            acc_max[b] = ap
-                nbuf += 1
+            if nbuf >= 5:
+                for b in range(G):
+                    for e in range(5):
+                        fb[e] = abuf[e, b]
+                    acc_max[b] = _acc_refine(fb, nbuf, st == nst, acc_max[b])
             # contact forces P_k = M_k (g - phi.q'' - 2 v dphi.q' + v^2 k^2 phi.q)
             for a in range(m):
                 for b in range(G):
