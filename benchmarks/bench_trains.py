@@ -9,9 +9,11 @@ Prints, all measured in this one run:
 * the workload with today's solver (exact moving forces; RK4 moving masses with the
   long-passage step rule), total and per model, with its accuracy: DAF and peak acceleration
   against a reference run (forces: 4x denser sampling; masses: 4x the RK4 steps, on a subset);
+* the moving masses again at steps_per_period=48 (acceleration converged to 1e-4);
 * the same passages through the pre-change paths (fixed-step RK4 at 24 steps per period for
   both models, solver.core._legacy_rk4) with their accuracy against the same references, and the
-  speed ratio new/old.
+  speed ratio new/old, in wall time (default threads) and in single-thread CPU time (the
+  machine may be shared: CPU time is the steadier figure).
 ``--quick`` uses every 4th speed (for a smoke run).
 """
 
@@ -199,6 +201,18 @@ def main():
         f"HSLM-A{trains_sub}, {sub.size} speeds each)"
     )
 
+    # acceleration of the RK4 model to 1e-4 needs about twice the default steps (4th order)
+    m48, t_m48 = run_new(speeds, "mass", steps_per_period=48)
+    e48d = e48a = 0.0
+    for i in trains_sub:
+        ref = solver.sweep(**kw(i), speeds=sub, model="mass", steps_per_period=192)
+        e48d = max(e48d, err(m48[i].daf[sub_idx], ref.daf))
+        e48a = max(e48a, err(m48[i].acc_max[sub_idx], ref.acc_max))
+    print(
+        f"  masses at steps_per_period=48: {t_m48:.2f} s, DAF error {e48d:.1e}, acceleration "
+        f"{e48a:.1e} (ref: 4x those steps); forces + these masses = {t_f + t_m48:.2f} s"
+    )
+
     # pre-change paths on the same passages
     f_old, t_fo = run_legacy(speeds, "force")
     m_old, t_mo = run_legacy(speeds, "mass")
@@ -226,6 +240,12 @@ def main():
     c_mn = cpu_one_thread(
         lambda: [solver.sweep(**kw(i), speeds=speeds, model="mass", workers=1) for i in TRAINS]
     )
+    c_m48 = cpu_one_thread(
+        lambda: [
+            solver.sweep(**kw(i), speeds=speeds, model="mass", workers=1, steps_per_period=48)
+            for i in TRAINS
+        ]
+    )
     c_fo = cpu_one_thread(lambda: [legacy_serial(i, speeds, "force") for i in TRAINS])
     c_mo = cpu_one_thread(lambda: [legacy_serial(i, speeds, "mass") for i in TRAINS])
     print(
@@ -233,6 +253,7 @@ def main():
         f"old forces {c_fo:.2f} s + masses {c_mo:.2f} s; ratio old/new forces "
         f"{c_fo / c_fn:.1f}x, masses {c_mo / c_mn:.2f}x, whole {(c_fo + c_mo) / (c_fn + c_mn):.2f}x"
     )
+    print(f"CPU, one thread: masses at steps_per_period=48 {c_m48:.2f} s")
     print(
         f"RATIO (wall) old/new: forces {t_fo / t_f:.1f}x, masses {t_mo / t_m:.2f}x, whole workload "
         f"{(t_fo + t_mo) / (t_f + t_m):.2f}x"
