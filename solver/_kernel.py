@@ -1,4 +1,8 @@
-"""Numba kernels: fixed-step RK4 over event pieces (private; see solver.core for the contract).
+"""Numba kernels over event pieces (private; see solver.core for the contract).
+
+run: fixed-step RK4, one speed (masses, oscillators; forces for the benchmark's old path).
+run_force: moving forces, exact per-mode one-step maps.  run_mass_batch: moving masses, several
+speeds in lock-step in distance, modal-matrix form (Eq. 9-17) shared per stage position.
 
 Sign convention inside the kernels is the public one: modal coordinates q_i are such that
 W(x, t) = sum_i q_i(t) w_i(x) is the deflection positive DOWNWARD.  The paper (Eq. 1-22) uses
@@ -13,8 +17,10 @@ equivalent "contact force" form, which is algebraically identical (Woodbury iden
     P_k = M (g - eta * Wdd_k),            Wdd_k = w(X_k).q'' + 2 v w'(X_k).q' + v^2 w''(X_k).q
 
 (Eq. 1 and Eq. 8 with constant v).  Eliminating q'' gives an m x m SPD system for the contact forces
-of the m masses on the span:  (I + eta M G) P = M (g - eta (r + Phi^T b0)),  G_kl = w(X_k).w(X_l),
-r_k = 2 v w'(X_k).q' + v^2 w''(X_k).q.  With eta = 0 (moving force) G drops out and P_k = M g.
+of the m masses on the span:  (diag(1/M_k) + G) P = g - (r + Phi^T b0),  G_kl = w(X_k).w(X_l),
+r_k = 2 v w'(X_k).q' + v^2 w''(X_k).q; with more axles than modes (m > n) the n x n modal
+system (I + Phi^T M Phi) q'' = b0 + Phi^T M (g - r) is solved instead.  With eta = 0 (moving
+force) G drops out and P_k = M_k g.
 
 Model codes: 0 = moving force (eta = 0), 1 = moving mass (eta = 1), 2 = moving oscillator.
 """
@@ -32,25 +38,26 @@ MODEL_OSC = 2
 
 
 @njit(cache=True)
-def pieces(n_axles, spacing, span, speed, h_target, tail_time):
+def pieces(x, span, speed, h_target, tail_time):
     """Event pieces.  Returns (t_a, t_b, nsteps, klo, khi, n_forced_pieces).
 
-    Breakpoints are the sorted entry (k l_m / v) and exit ((k l_m + l)/v) times, merged with a
-    relative tolerance.  Piece p carries masses klo[p]..khi[p] (khi < klo: none, free vibration).
+    ``x`` are the axle positions (m, sorted, x[0] = 0): axle k enters at x_k / v and leaves at
+    (x_k + l) / v.  Breakpoints are those sorted times, merged with a relative tolerance.  Piece p
+    carries axles klo[p]..khi[p] (khi < klo: none, free vibration).
     """
-    N = n_axles
-    t_end = ((N - 1) * spacing + span) / speed
+    N = x.shape[0]
+    t_end = (x[N - 1] + span) / speed
     eps = 1e-10 * t_end
     bp = np.empty(2 * N + 2)
     nb = 0
     i = 0
     j = 0
     while i < N or j < N:
-        if j >= N or (i < N and i * spacing / speed <= (j * spacing + span) / speed):
-            tb = i * spacing / speed
+        if j >= N or (i < N and x[i] / speed <= (x[j] + span) / speed):
+            tb = x[i] / speed
             i += 1
         else:
-            tb = (j * spacing + span) / speed
+            tb = (x[j] + span) / speed
             j += 1
         if nb == 0 or tb > bp[nb - 1] + eps:
             bp[nb] = tb
@@ -62,21 +69,19 @@ def pieces(n_axles, spacing, span, speed, h_target, tail_time):
     ns = np.empty(n_p, dtype=np.int64)
     klo = np.empty(n_p, dtype=np.int64)
     khi = np.empty(n_p, dtype=np.int64)
+    hi = -1
+    lo = 0
     for p in range(n_forced):
         a = bp[p]
         b = bp[p + 1]
         t_a[p] = a
         t_b[p] = b
         ns[p] = max(1, int(math.ceil((b - a) / h_target - 1e-9)))
-        # on the span during (a, b): entry < b and exit > a
-        hi = -1
-        for k in range(N):
-            if k * spacing / speed < b - eps:
-                hi = k
-        lo = N
-        for k in range(N - 1, -1, -1):
-            if (k * spacing + span) / speed > a + eps:
-                lo = k
+        # on the span during (a, b): entry < b and exit > a (both monotone in k)
+        while hi + 1 < N and x[hi + 1] / speed < b - eps:
+            hi += 1
+        while lo < N and (x[lo] + span) / speed <= a + eps:
+            lo += 1
         klo[p] = lo
         khi[p] = hi
     if tail_time > 0.0:
@@ -89,17 +94,51 @@ def pieces(n_axles, spacing, span, speed, h_target, tail_time):
     return t_a, t_b, ns, klo, khi, n_forced
 
 
-@njit(cache=True, nogil=True, inline='always', error_model='numpy', boundscheck=False,
-      fastmath=True)
-def _rhs(model, eta, sb, cb, cl, sl, klo, khi, n, q, qd, z, zd, qdd, zdd, P,
-         amp, kk, omega2, damp, mass, g, speed, ks, cs,
-         phi, G, rr, refactor):
+@njit(
+    cache=True, nogil=True, inline="always", error_model="numpy", boundscheck=False, fastmath=True
+)
+def _rhs(
+    model,
+    eta,
+    sb,
+    cb,
+    cl,
+    sl,
+    klo,
+    khi,
+    n,
+    q,
+    qd,
+    z,
+    zd,
+    qdd,
+    zdd,
+    P,
+    amp,
+    kk,
+    omega2,
+    damp,
+    mass,
+    g,
+    speed,
+    ks,
+    cs,
+    phi,
+    G,
+    rr,
+    Gn,
+    refactor,
+):
     """Evaluate q'' (into qdd) and body accelerations (zdd), contact forces into P[k].
 
-    (sb, cb) = sin/cos(pi X_klo / l) of the first mass on the span; the others follow by the
-    fixed rotation (cl, sl) = cos/sin(pi l_m / l) (X_(k+1) = X_k - l_m), which avoids trig calls.
-    The contact matrix I + eta M G and its Cholesky factor (in G) depend on t only: with
-    refactor=False the factor left in G by the previous call at the same time is reused.
+    (sb, cb) = sin/cos(pi X_klo / l) of the first axle on the span; the others follow by the
+    fixed rotations (cl[k], sl[k]) = cos/sin(pi (x_k - x_(k-1)) / l) (X_k = X_(k-1) - (x_k -
+    x_(k-1))), which avoids trig calls.  mass, ks, cs are per-axle arrays.
+    Moving masses: the contact system (I + eta M G) P = ... is m x m for m axles on the span;
+    when m > n the equivalent n x n modal system (I + Phi^T M Phi) q'' = b0 + Phi^T M (g - r)
+    is solved instead (Woodbury identity), so the cost is set by min(m, n).  Either matrix
+    depends on t only: with refactor=False the Cholesky factor left by the previous call at the
+    same time (in G or Gn) is reused.
     """
     m = khi - klo + 1
     for i in range(n):
@@ -111,7 +150,7 @@ def _rhs(model, eta, sb, cb, cl, sl, klo, khi, n, q, qd, z, zd, qdd, zdd, P,
     for a in range(m):
         k = klo + a
         if a > 0:
-            s1, c1 = s1 * cl - c1 * sl, c1 * cl + s1 * sl
+            s1, c1 = s1 * cl[k] - c1 * sl[k], c1 * cl[k] + s1 * sl[k]
         s = s1
         c = c1
         u = 0.0  # W(X_k)
@@ -128,43 +167,52 @@ def _rhs(model, eta, sb, cb, cl, sl, klo, khi, n, q, qd, z, zd, qdd, zdd, P,
             pb += ph * qdd[i]
             s, c = s * c1 + c * s1, c * c1 - s * s1
         if model == MODEL_OSC:
-            f = ks * (z[k] - u) + cs * (zd[k] - ud)
-            P[k] = mass * g + f
-            zdd[k] = -f / mass
+            f = ks[k] * (z[k] - u) + cs[k] * (zd[k] - ud)
+            P[k] = mass[k] * g + f
+            zdd[k] = -f / mass[k]
+        elif eta == 0.0:
+            rr[a] = mass[k] * g
+        elif m > n:
+            rr[a] = mass[k] * (g - r)  # modal (n x n) form: P_k = M_k (g - r_k - phi_k.q'')
         else:
-            rr[a] = mass * (g - eta * (r + pb))
-    if model != MODEL_OSC:
-        if eta != 0.0 and refactor:
-            for a in range(m):
-                for b in range(a + 1):
+            rr[a] = g - (r + pb)  # contact form, scaled by 1/M_k (see below)
+    if model != MODEL_OSC and eta != 0.0 and m > n:
+        if refactor:
+            for i in range(n):
+                for j in range(i + 1):
                     sacc = 0.0
-                    for i in range(n):
-                        sacc += phi[a, i] * phi[b, i]
-                    G[a, b] = eta * mass * sacc
-                G[a, a] += 1.0
-            # Cholesky in place (lower), then solve
+                    for a in range(m):
+                        sacc += mass[klo + a] * phi[a, i] * phi[a, j]
+                    Gn[i, j] = sacc
+                Gn[i, i] += 1.0
+            _chol(Gn, n)
+        # right-hand side b0 + Phi^T M (g - r)  -> solve for q''
+        for i in range(n):
+            sacc = qdd[i]
             for a in range(m):
-                sacc = G[a, a]
-                for e in range(a):
-                    sacc -= G[a, e] * G[a, e]
-                d = math.sqrt(sacc)
-                G[a, a] = d
-                for b in range(a + 1, m):
-                    s2 = G[b, a]
-                    for e in range(a):
-                        s2 -= G[b, e] * G[a, e]
-                    G[b, a] = s2 / d
+                sacc += phi[a, i] * rr[a]
+            qdd[i] = sacc
+        _chol_solve(Gn, n, qdd)
+        for a in range(m):
+            sacc = 0.0
+            for i in range(n):
+                sacc += phi[a, i] * qdd[i]
+            P[klo + a] = rr[a] - mass[klo + a] * sacc
+        return
+    if model != MODEL_OSC:
         if eta != 0.0:
-            for a in range(m):
-                sacc = rr[a]
-                for e in range(a):
-                    sacc -= G[a, e] * rr[e]
-                rr[a] = sacc / G[a, a]
-            for a in range(m - 1, -1, -1):
-                sacc = rr[a]
-                for e in range(a + 1, m):
-                    sacc -= G[e, a] * rr[e]
-                rr[a] = sacc / G[a, a]
+            # (diag(1/M) + G) P = g - (r + Phi b0): the contact system divided row-wise by M_k,
+            # symmetric positive definite for any masses
+            if refactor:
+                for a in range(m):
+                    for b in range(a + 1):
+                        sacc = 0.0
+                        for i in range(n):
+                            sacc += phi[a, i] * phi[b, i]
+                        G[a, b] = sacc
+                    G[a, a] += 1.0 / mass[klo + a]
+                _chol(G, m)
+            _chol_solve(G, m, rr)
         for a in range(m):
             P[klo + a] = rr[a]
     for a in range(m):
@@ -173,7 +221,38 @@ def _rhs(model, eta, sb, cb, cl, sl, klo, khi, n, q, qd, z, zd, qdd, zdd, P,
             qdd[i] += phi[a, i] * pk
 
 
-@njit(cache=True, nogil=True, error_model='numpy', boundscheck=False)
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
+def _chol(G, m):
+    """Cholesky factor (lower, in place) of the SPD m x m leading block of G."""
+    for a in range(m):
+        sacc = G[a, a]
+        for e in range(a):
+            sacc -= G[a, e] * G[a, e]
+        d = math.sqrt(sacc)
+        G[a, a] = d
+        for b in range(a + 1, m):
+            s2 = G[b, a]
+            for e in range(a):
+                s2 -= G[b, e] * G[a, e]
+            G[b, a] = s2 / d
+
+
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
+def _chol_solve(G, m, rr):
+    """Solve (L L^T) y = rr in place, L the lower factor left in G by _chol."""
+    for a in range(m):
+        sacc = rr[a]
+        for e in range(a):
+            sacc -= G[a, e] * rr[e]
+        rr[a] = sacc / G[a, a]
+    for a in range(m - 1, -1, -1):
+        sacc = rr[a]
+        for e in range(a + 1, m):
+            sacc -= G[e, a] * rr[e]
+        rr[a] = sacc / G[a, a]
+
+
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
 def _hermite_max(w0, d0, w1, d1, h):
     """Max of the cubic Hermite interpolant on one step (values w, time derivatives d)."""
     # p(s) = w0 h00 + h d0 h10 + w1 h01 + h d1 h11, s in [0, 1]
@@ -199,27 +278,117 @@ def _hermite_max(w0, d0, w1, d1, h):
         if 0.0 < s < 1.0:
             s2 = s * s
             s3 = s2 * s
-            val = (w0 * (2 * s3 - 3 * s2 + 1) + m0 * (s3 - 2 * s2 + s)
-                   + w1 * (-2 * s3 + 3 * s2) + m1 * (s3 - s2))
+            val = (
+                w0 * (2 * s3 - 3 * s2 + 1)
+                + m0 * (s3 - 2 * s2 + s)
+                + w1 * (-2 * s3 + 3 * s2)
+                + m1 * (s3 - s2)
+            )
             if val > best:
                 best = val
     return best
 
 
-@njit(cache=True, nogil=True, error_model='numpy', boundscheck=False, fastmath=True)
-def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks, cs,
-        h_target, tail_time, store, t_out, w_out, a_out, p_out, z_out):
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
+def _quartic_peak(f, idx, lo, hi):
+    """|extremum| of the quartic through 5 equispaced samples f[0..4] (abscissae s = -2..2)
+    near sample idx, searched for s in [lo, hi].
+
+    Used for the peak of the midspan acceleration between RK4 nodes (no jerk is available there):
+    for a sinusoid sampled at 24 points per period the error is ~1e-5 of its amplitude, against
+    ~1e-2 for the largest node value.  Newton on p'(s) = 0 from s = idx - 2.
+    """
+    sg = 1.0 if f[idx] >= 0.0 else -1.0
+    fm2 = sg * f[0]
+    fm1 = sg * f[1]
+    f0 = sg * f[2]
+    f1 = sg * f[3]
+    f2 = sg * f[4]
+    d1 = (fm2 - 8.0 * fm1 + 8.0 * f1 - f2) / 12.0
+    d2 = (-fm2 + 16.0 * fm1 - 30.0 * f0 + 16.0 * f1 - f2) / 12.0
+    d3 = (-fm2 + 2.0 * fm1 - 2.0 * f1 + f2) / 2.0
+    d4 = fm2 - 4.0 * fm1 + 6.0 * f0 - 4.0 * f1 + f2
+    x = idx - 2.0
+    for _ in range(6):
+        dp = d1 + x * (d2 + x * (0.5 * d3 + x * d4 / 6.0))
+        ddp = d2 + x * (d3 + 0.5 * x * d4)
+        if ddp >= 0.0:
+            break
+        x = min(hi, max(lo, x - dp / ddp))
+    val = f0 + x * (d1 + x * (0.5 * d2 + x * (d3 / 6.0 + x * d4 / 24.0)))
+    return max(val, sg * f[idx])
+
+
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
+def _acc_refine(f, nbuf, last, acc_max):
+    """acc_max raised by the quartic peaks of the last 5 equal-step nodes f of a piece.
+
+    nbuf = nodes of this piece so far (incl. its first), last = f[4] is the piece's last node.
+    The middle node is checked every time; the two first (nbuf == 5) and two last (last) nodes
+    once, so that peaks next to an event are refined inside their own piece.
+    """
+    if nbuf < 5:
+        return acc_max
+    for idx in range(5):
+        if idx < 2 and nbuf != 5:
+            continue
+        if idx > 2 and not last:
+            continue
+        a = abs(f[idx])
+        if a <= 0.5 * acc_max:
+            continue
+        if idx > 0 and abs(f[idx - 1]) > a:
+            continue
+        if idx < 4 and abs(f[idx + 1]) > a:
+            continue
+        lo = -2.0 if idx < 2 else (-1.0 if idx == 2 else 0.0)
+        hi = 2.0 if idx > 2 else (1.0 if idx == 2 else 0.0)
+        if idx == 0:
+            hi = -1.0
+        if idx == 4:
+            lo = 1.0
+        ap = _quartic_peak(f, idx, lo, hi)
+        if ap > acc_max:
+            acc_max = ap
+    return acc_max
+
+
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
+def run(
+    model,
+    n,
+    x,
+    span,
+    rhoA,
+    omega,
+    zeta,
+    mass,
+    g,
+    speed,
+    ks,
+    cs,
+    h_target,
+    tail_time,
+    store,
+    keep_axles,
+    t_out,
+    w_out,
+    a_out,
+    p_out,
+    z_out,
+):
     """Integrate one passage.  Returns (w_max, acc_max, contact_min, w_max_nodes).
 
     w_max is the maximum midspan deflection over the forced phase (Hermite-refined between
     nodes), acc_max the max |midspan acceleration| at nodes, contact_min the minimum contact force
     of any mass on the span at nodes.  If store, fills the per-node history arrays (their length
-    must equal the node count; p_out/z_out pre-filled with NaN by the caller).
+    must equal the node count); if also keep_axles, p_out/z_out (N, nt), pre-filled with NaN by
+    the caller.  x (m), mass (kg), ks (N/m), cs (N s/m): per-axle arrays.
     Releases the GIL: solver.core runs speeds on several threads, one call per speed.
     """
-    N = n_axles
+    N = x.shape[0]
     eta = 1.0 if model == MODEL_MASS else 0.0
-    t_a, t_b, ns, klo_a, khi_a, n_forced = pieces(N, spacing, span, speed, h_target, tail_time)
+    t_a, t_b, ns, klo_a, khi_a, n_forced = pieces(x, span, speed, h_target, tail_time)
     n_p = t_a.shape[0]
     mmax = 1
     for p in range(n_p):
@@ -236,9 +405,13 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
         rem = (i + 1) % 4
         wmid[i] = amp * (1.0 if rem == 1 else (-1.0 if rem == 3 else 0.0))
     phi = np.empty((mmax, n))
-    cl = math.cos(math.pi * spacing / span)
-    sl = math.sin(math.pi * spacing / span)
+    cl = np.ones(N)
+    sl = np.zeros(N)
+    for k in range(1, N):
+        cl[k] = math.cos(math.pi * (x[k] - x[k - 1]) / span)
+        sl[k] = math.sin(math.pi * (x[k] - x[k - 1]) / span)
     G = np.empty((mmax, mmax))
+    Gn = np.empty((n, n))
     rr = np.empty(mmax)
     P = np.zeros(N)
     q = np.zeros(n)
@@ -263,10 +436,13 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
     w_prev = 0.0
     d_prev = 0.0
     h_prev = 0.0
+    abuf = np.zeros(5)  # last midspan accelerations of this piece (equal steps)
+    nbuf = 0
     node = 0
     for p in range(n_p):
         klo = klo_a[p]
         khi = khi_a[p]
+        nbuf = 0
         kzh = khi if model == MODEL_OSC else klo - 1  # body states only for oscillators
         forced = p < n_forced
         nst = ns[p]
@@ -276,12 +452,41 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
         for st in range(nst + 1):
             t = t_a[p] + st * h
             # stage 1 (also the node's outputs)
-            th = kk[0] * (speed * t - klo * spacing)
+            th = kk[0] * (speed * t - (x[klo] if klo < N else 0.0))
             sb = math.sin(th)
             cb = math.cos(th)
-            _rhs(model, eta, sb, cb, cl, sl, klo, khi, n, q, qd, z, zd, qdd, zdd, P, amp, kk,
-                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr,
-                 st == 0)
+            _rhs(
+                model,
+                eta,
+                sb,
+                cb,
+                cl,
+                sl,
+                klo,
+                khi,
+                n,
+                q,
+                qd,
+                z,
+                zd,
+                qdd,
+                zdd,
+                P,
+                amp,
+                kk,
+                omega2,
+                damp,
+                mass,
+                g,
+                speed,
+                ks,
+                cs,
+                phi,
+                G,
+                rr,
+                Gn,
+                st == 0,
+            )
             wm = 0.0
             wd = 0.0
             am = 0.0
@@ -303,6 +508,11 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
                         w_max = wm
                     if abs(am) > acc_max:
                         acc_max = abs(am)
+                for e in range(4):
+                    abuf[e] = abuf[e + 1]
+                abuf[4] = am
+                nbuf += 1
+                acc_max = _acc_refine(abuf, nbuf, st == nst, acc_max)
                 for k in range(klo, khi + 1):
                     if P[k] < c_min:
                         c_min = P[k]
@@ -310,9 +520,10 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
                 t_out[node] = t
                 w_out[node] = wm
                 a_out[node] = am
-                for k in range(klo, khi + 1):
-                    p_out[k, node] = P[k]
-                    z_out[k, node] = z[k]
+                if keep_axles:
+                    for k in range(klo, khi + 1):
+                        p_out[k, node] = P[k]
+                        z_out[k, node] = z[k]
             w_prev = wm
             d_prev = wd
             h_prev = h
@@ -333,9 +544,38 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
                 tzd[k] = zd[k] + h2 * zdd[k]
             sb2 = sb * ch + cb * sh
             cb2 = cb * ch - sb * sh
-            _rhs(model, eta, sb2, cb2, cl, sl, klo, khi, n, tq, tv, tz, tzd, qdd, zdd, P, amp, kk,
-                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr,
-                 True)
+            _rhs(
+                model,
+                eta,
+                sb2,
+                cb2,
+                cl,
+                sl,
+                klo,
+                khi,
+                n,
+                tq,
+                tv,
+                tz,
+                tzd,
+                qdd,
+                zdd,
+                P,
+                amp,
+                kk,
+                omega2,
+                damp,
+                mass,
+                g,
+                speed,
+                ks,
+                cs,
+                phi,
+                G,
+                rr,
+                Gn,
+                True,
+            )
             for i in range(n):
                 sq[i] += 2.0 * tv[i]
                 sv[i] += 2.0 * qdd[i]
@@ -350,9 +590,38 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
                 vz = tzd[k]
                 tz[k] = z[k] + h2 * vz
                 tzd[k] = zd[k] + h2 * zdd[k]
-            _rhs(model, eta, sb2, cb2, cl, sl, klo, khi, n, tq, tv, tz, tzd, qdd, zdd, P, amp, kk,
-                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr,
-                 False)
+            _rhs(
+                model,
+                eta,
+                sb2,
+                cb2,
+                cl,
+                sl,
+                klo,
+                khi,
+                n,
+                tq,
+                tv,
+                tz,
+                tzd,
+                qdd,
+                zdd,
+                P,
+                amp,
+                kk,
+                omega2,
+                damp,
+                mass,
+                g,
+                speed,
+                ks,
+                cs,
+                phi,
+                G,
+                rr,
+                Gn,
+                False,
+            )
             for i in range(n):
                 sq[i] += 2.0 * tv[i]
                 sv[i] += 2.0 * qdd[i]
@@ -369,9 +638,38 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
                 tzd[k] = zd[k] + h * zdd[k]
             sb4 = sb2 * ch + cb2 * sh
             cb4 = cb2 * ch - sb2 * sh
-            _rhs(model, eta, sb4, cb4, cl, sl, klo, khi, n, tq, tv, tz, tzd, qdd, zdd, P, amp, kk,
-                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr,
-                 True)
+            _rhs(
+                model,
+                eta,
+                sb4,
+                cb4,
+                cl,
+                sl,
+                klo,
+                khi,
+                n,
+                tq,
+                tv,
+                tz,
+                tzd,
+                qdd,
+                zdd,
+                P,
+                amp,
+                kk,
+                omega2,
+                damp,
+                mass,
+                g,
+                speed,
+                ks,
+                cs,
+                phi,
+                G,
+                rr,
+                Gn,
+                True,
+            )
             h6 = h / 6.0
             for i in range(n):
                 q[i] += h6 * (sq[i] + tv[i])
@@ -380,3 +678,430 @@ def run(model, n, n_axles, span, rhoA, omega, zeta, mass, g, speed, spacing, ks,
                 z[k] += h6 * (sz[k] + tzd[k])
                 zd[k] += h6 * (szd[k] + zdd[k])
     return w_max, acc_max, c_min, w_max_nodes
+
+
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
+def _phi1(zc):
+    """(e^z - 1) / z for complex z, with its Taylor series near 0 (no cancellation)."""
+    if abs(zc) < 1e-3:
+        return 1.0 + zc * (0.5 + zc * (1.0 / 6.0 + zc * (1.0 / 24.0 + zc / 120.0)))
+    return (np.exp(zc) - 1.0) / zc
+
+
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
+def _mode_step(om, zeta, Om, h):
+    """Exact one-step maps of q'' + 2 zeta om q' + om^2 q = a sin(Om tau) + b cos(Om tau).
+
+    Returns (F11, F12, F21, F22, B11, B12, B21, B22): (q, q')(h) = F (q, q')(0) + B (a, b) for a
+    step of length h starting at tau = 0 (Duhamel's integral in closed form; underdamped, zeta <
+    1).  With lambda = -zeta om + i om_d, the response to e^(i Om tau) from rest is
+    (J(lambda) - J(conj lambda)) / (2 i om_d), J(mu) = int_0^h e^(mu (h - s)) e^(i Om s) ds
+    = e^(mu h) h phi1((i Om - mu) h), finite also at resonance (Om = om, zeta = 0).
+    """
+    omd = om * math.sqrt(1.0 - zeta * zeta)
+    e = math.exp(-zeta * om * h)
+    c = math.cos(omd * h)
+    s = math.sin(omd * h)
+    zr = zeta * om / omd
+    F11 = e * (c + zr * s)
+    F12 = e * s / omd
+    F21 = -e * om * om * s / omd
+    F22 = e * (c - zr * s)
+    lam = complex(-zeta * om, omd)
+    lamc = complex(-zeta * om, -omd)
+    iOm = complex(0.0, Om)
+    J1 = np.exp(lam * h) * h * _phi1((iOm - lam) * h)
+    J2 = np.exp(lamc * h) * h * _phi1((iOm - lamc) * h)
+    den = complex(0.0, 2.0 * omd)
+    Q = (J1 - J2) / den
+    Qd = (lam * J1 - lamc * J2) / den
+    # sin(Om tau) = Im e^(i Om tau), cos = Re
+    return F11, F12, F21, F22, Q.imag, Q.real, Qd.imag, Qd.real
+
+
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
+def run_force(
+    n, x, span, rhoA, omega, zeta, mass, g, speed, h_target, tail_time, store, t_out, w_out, a_out
+):
+    """Moving forces, exact per mode.  Returns (w_max, acc_max, w_max_nodes).
+
+    Between two events the modal load of mode i is sum_k M_k g w_i(v t - x_k) = alpha sin(Om_i t)
+    + beta cos(Om_i t), Om_i = i pi v / l: one harmonic.  Each piece is cut into equal steps of
+    at most h_target and advanced by the exact one-step maps of _mode_step (no truncation error;
+    the load coefficients rotate exactly from step to step).  The step only sets where the
+    history is sampled: w_max is Hermite-refined between nodes from (w, dw/dt), acc_max from
+    (acc, jerk), both exact at the nodes.  Same outputs and node layout as ``run``.
+    """
+    N = x.shape[0]
+    t_a, t_b, ns, klo_a, khi_a, n_forced = pieces(x, span, speed, h_target, tail_time)
+    n_p = t_a.shape[0]
+    amp = math.sqrt(2.0 / (rhoA * span))
+    kk = np.empty(n)
+    Om = np.empty(n)
+    omega2 = np.empty(n)
+    damp = np.empty(n)
+    wmid = np.empty(n)
+    for i in range(n):
+        kk[i] = (i + 1) * math.pi / span
+        Om[i] = kk[i] * speed
+        omega2[i] = omega[i] * omega[i]
+        damp[i] = 2.0 * zeta * omega[i]
+        rem = (i + 1) % 4
+        wmid[i] = amp * (1.0 if rem == 1 else (-1.0 if rem == 3 else 0.0))
+    # per axle and mode: M_k g amp cos / sin(kk_i x_k)
+    cx = np.empty((N, n))
+    sx = np.empty((N, n))
+    for k in range(N):
+        for i in range(n):
+            f = mass[k] * g * amp
+            cx[k, i] = f * math.cos(kk[i] * x[k])
+            sx[k, i] = f * math.sin(kk[i] * x[k])
+    q = np.zeros(n)
+    qd = np.zeros(n)
+    al = np.empty(n)  # coefficient of sin(Om tau) of the load, local step time tau
+    be = np.empty(n)  # coefficient of cos(Om tau) = load at the node
+    ch = np.empty(n)
+    sh = np.empty(n)
+    F = np.empty((n, 8))
+    w_max = 0.0
+    w_max_nodes = 0.0
+    acc_max = 0.0
+    w_prev = 0.0
+    d_prev = 0.0
+    a_prev = 0.0
+    j_prev = 0.0
+    h_prev = 0.0
+    node = 0
+    for p in range(n_p):
+        klo = klo_a[p]
+        khi = khi_a[p]
+        forced = p < n_forced
+        nst = ns[p]
+        h = (t_b[p] - t_a[p]) / nst
+        t0 = t_a[p]
+        for i in range(n):
+            sc = 0.0
+            ss = 0.0
+            for k in range(klo, khi + 1):
+                sc += cx[k, i]
+                ss += sx[k, i]
+            # load = sc sin(Om t) - ss cos(Om t); at t = t0 + tau:
+            c0 = math.cos(Om[i] * t0)
+            s0 = math.sin(Om[i] * t0)
+            al[i] = sc * c0 + ss * s0
+            be[i] = sc * s0 - ss * c0
+            ch[i] = math.cos(Om[i] * h)
+            sh[i] = math.sin(Om[i] * h)
+            res = _mode_step(omega[i], zeta, Om[i], h)
+            for e in range(8):
+                F[i, e] = res[e]
+        for st in range(nst + 1):
+            t = t0 + st * h
+            wm = 0.0
+            wd = 0.0
+            am = 0.0
+            jm = 0.0
+            for i in range(n):
+                qdd = be[i] - damp[i] * qd[i] - omega2[i] * q[i]
+                wm += wmid[i] * q[i]
+                wd += wmid[i] * qd[i]
+                am += wmid[i] * qdd
+                jm += wmid[i] * (Om[i] * al[i] - damp[i] * qdd - omega2[i] * qd[i])
+            if forced and not (node > 0 and st == 0):
+                if wm > w_max_nodes:
+                    w_max_nodes = wm
+                if node > 0 and d_prev > 0.0 and wd <= 0.0:
+                    hm = _hermite_max(w_prev, d_prev, wm, wd, h_prev)
+                    if hm > w_max:
+                        w_max = hm
+                if wm > w_max:
+                    w_max = wm
+                if node > 0 and j_prev > 0.0 and jm <= 0.0:
+                    hm = _hermite_max(a_prev, j_prev, am, jm, h_prev)
+                    if hm > acc_max:
+                        acc_max = hm
+                if node > 0 and j_prev < 0.0 and jm >= 0.0:
+                    hm = _hermite_max(-a_prev, -j_prev, -am, -jm, h_prev)
+                    if hm > acc_max:
+                        acc_max = hm
+                if abs(am) > acc_max:
+                    acc_max = abs(am)
+            if store:
+                t_out[node] = t
+                w_out[node] = wm
+                a_out[node] = am
+            w_prev = wm
+            d_prev = wd
+            a_prev = am
+            j_prev = jm
+            h_prev = h
+            if st == nst:
+                break
+            node += 1
+            for i in range(n):
+                a0 = al[i]
+                b0 = be[i]
+                q0 = q[i]
+                v0 = qd[i]
+                q[i] = F[i, 0] * q0 + F[i, 1] * v0 + F[i, 4] * a0 + F[i, 5] * b0
+                qd[i] = F[i, 2] * q0 + F[i, 3] * v0 + F[i, 6] * a0 + F[i, 7] * b0
+                al[i] = a0 * ch[i] - b0 * sh[i]
+                be[i] = b0 * ch[i] + a0 * sh[i]
+    return w_max, acc_max, w_max_nodes
+
+
+@njit(cache=True)
+def n_nodes(x, span, speed, h_target, tail_time):
+    """Number of history nodes of a passage (what ``run``/``run_force`` fill when storing)."""
+    ns = pieces(x, span, speed, h_target, tail_time)[2]
+    total = 1
+    for p in range(ns.shape[0]):
+        total += ns[p]
+    return total
+
+
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
+def _shapes_at(s, x, klo, khi, n, amp, kk, mass, g, phi, dphi, A, C, F, Lf):
+    """Shape values and the modal matrices of Eq. (10)-(17) at leading-axle distance s.
+
+    phi[a, i] = w_i(X_k), dphi[a, i] = w_i'(X_k) for the axles k = klo + a on the span
+    (X_k = s - x_k); A = sum_k M_k phi_k phi_k^T, C = sum_k M_k phi_k dphi_k^T, F = g sum_k M_k
+    phi_k, returned as A k^2 (A_ij k_j^2) and -2 C; Lf = Cholesky factor of I + A (lower) with
+    its diagonal replaced by the reciprocals.  Speed-independent: shared by a batch.
+    """
+    m = khi - klo + 1
+    for a in range(m):
+        th = kk[0] * (s - x[klo + a])
+        s1 = math.sin(th)
+        c1 = math.cos(th)
+        sv = s1
+        cv = c1
+        for i in range(n):
+            phi[a, i] = amp * sv
+            dphi[a, i] = amp * kk[i] * cv
+            sv, cv = sv * c1 + cv * s1, cv * c1 - sv * s1
+    for i in range(n):
+        f = 0.0
+        for a in range(m):
+            f += mass[klo + a] * phi[a, i]
+        F[i] = g * f
+        for j in range(n):
+            acc = 0.0
+            acc2 = 0.0
+            for a in range(m):
+                mk = mass[klo + a]
+                acc += mk * phi[a, i] * phi[a, j]
+                acc2 += mk * phi[a, i] * dphi[a, j]
+            A[i, j] = acc * kk[j] * kk[j]  # A k^2 (stiffness term of Eq. 15, over v^2)
+            C[i, j] = -2.0 * acc2  # (damping term of Eq. 13, over v)
+            Lf[i, j] = acc + (1.0 if i == j else 0.0)
+    _chol(Lf, n)
+    for i in range(n):
+        Lf[i, i] = 1.0 / Lf[i, i]  # reciprocal diagonal, for _batch_rhs
+
+
+@njit(
+    cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True, inline="always"
+)
+def _batch_rhs(n, G, v, v2, q, qd, out, omega2, damp, A, C, F, Lf):
+    """q'' of every speed of a batch from the shared matrices (arrays (n, G), speeds innermost):
+    (I + A) q'' = b0 + F - 2 v C q' + v^2 A k^2 q (A, C as returned by _shapes_at: A k^2 and
+    -2 C; Lf with reciprocal diagonal)."""
+    for i in range(n):
+        fi = F[i]
+        di = damp[i]
+        oi = omega2[i]
+        for b in range(G):
+            out[i, b] = fi - di * qd[i, b] - oi * q[i, b]
+        for j in range(n):
+            c = C[i, j]
+            a = A[i, j]
+            for b in range(G):
+                out[i, b] += v[b] * c * qd[j, b] + v2[b] * a * q[j, b]
+    for a in range(n):
+        for e in range(a):
+            lae = Lf[a, e]
+            for b in range(G):
+                out[a, b] -= lae * out[e, b]
+        d = Lf[a, a]
+        for b in range(G):
+            out[a, b] *= d
+    for a in range(n - 1, -1, -1):
+        for e in range(a + 1, n):
+            lea = Lf[e, a]
+            for b in range(G):
+                out[a, b] -= lea * out[e, b]
+        d = Lf[a, a]
+        for b in range(G):
+            out[a, b] *= d
+
+
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
+def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
+    """Moving masses, several speeds in lock-step in distance.  Returns (w_max, acc_max,
+    contact_min), arrays over ``speeds``; same definitions as ``run`` (forced phase only).
+
+    All speeds step through the same positions s = v t of the leading axle (pieces between the
+    entry/exit distances x_k and x_k + l, steps <= ds_target), so the mode shapes at the axles and
+    the modal matrices of Eq. (10)-(17) with their Cholesky factor are computed once per RK4
+    stage position for the whole batch; each speed then advances by classical RK4 in time with
+    h = ds / v (the paper's M q'' + C q' + K q = F form, K = v^2 x the A k^2 term).  State arrays
+    are (n, G) with the speeds innermost, so the per-speed arithmetic vectorises.  ds_target
+    must be <= v h_target(v) for every speed of the batch (solver.core picks it).
+    """
+    G = speeds.shape[0]
+    s_a, s_b, ns, klo_a, khi_a, n_forced = pieces(x, span, 1.0, ds_target, 0.0)
+    mmax = 1
+    for p in range(n_forced):
+        mmax = max(mmax, khi_a[p] - klo_a[p] + 1)
+    amp = math.sqrt(2.0 / (rhoA * span))
+    kk = np.empty(n)
+    kk2 = np.empty(n)
+    omega2 = np.empty(n)
+    damp = np.empty(n)
+    wmid = np.empty(n)
+    for i in range(n):
+        kk[i] = (i + 1) * math.pi / span
+        kk2[i] = kk[i] * kk[i]
+        omega2[i] = omega[i] * omega[i]
+        damp[i] = 2.0 * zeta * omega[i]
+        rem = (i + 1) % 4
+        wmid[i] = amp * (1.0 if rem == 1 else (-1.0 if rem == 3 else 0.0))
+    phi0 = np.empty((mmax, n))
+    dphi0 = np.empty((mmax, n))
+    phi1 = np.empty((mmax, n))
+    dphi1 = np.empty((mmax, n))
+    A0 = np.empty((n, n))
+    C0 = np.empty((n, n))
+    F0 = np.empty(n)
+    L0 = np.empty((n, n))
+    A1 = np.empty((n, n))
+    C1 = np.empty((n, n))
+    F1 = np.empty(n)
+    L1 = np.empty((n, n))
+    v = np.empty(G)
+    v2 = np.empty(G)
+    for b in range(G):
+        v[b] = speeds[b]
+        v2[b] = speeds[b] * speeds[b]
+    hh = np.empty(G)
+    q = np.zeros((n, G))
+    qd = np.zeros((n, G))
+    qdd = np.zeros((n, G))
+    k1 = np.empty((n, G))
+    tq = np.empty((n, G))
+    tv = np.empty((n, G))
+    sq = np.empty((n, G))
+    sv = np.empty((n, G))
+    wm = np.empty(G)
+    wd = np.empty(G)
+    am = np.empty(G)
+    wdd = np.empty(G)
+    w_max = np.zeros(G)
+    acc_max = np.zeros(G)
+    c_min = np.full(G, np.inf)
+    w_prev = np.zeros(G)
+    d_prev = np.zeros(G)
+    abuf = np.zeros((5, G))
+    fb = np.empty(5)
+    node = 0
+    for p in range(n_forced):
+        klo = klo_a[p]
+        khi = khi_a[p]
+        m = khi - klo + 1
+        nst = ns[p]
+        ds = (s_b[p] - s_a[p]) / nst
+        for b in range(G):
+            hh[b] = ds / v[b]
+        nbuf = 0
+        _shapes_at(s_a[p], x, klo, khi, n, amp, kk, mass, g, phi0, dphi0, A0, C0, F0, L0)
+        for st in range(nst + 1):
+            s = s_a[p] + st * ds
+            # node outputs (stage 1 of the next step) for every speed
+            _batch_rhs(n, G, v, v2, q, qd, qdd, omega2, damp, A0, C0, F0, L0)
+            for b in range(G):
+                wm[b] = 0.0
+                wd[b] = 0.0
+                am[b] = 0.0
+            for i in range(n):
+                wi = wmid[i]
+                for b in range(G):
+                    wm[b] += wi * q[i, b]
+                    wd[b] += wi * qd[i, b]
+                    am[b] += wi * qdd[i, b]
+            for e in range(4):
+                for b in range(G):
+                    abuf[e, b] = abuf[e + 1, b]
+            for b in range(G):
+                abuf[4, b] = am[b]
+            nbuf += 1
+            counted = not (node > 0 and st == 0)
+            if counted:
+                for b in range(G):
+                    if node > 0 and d_prev[b] > 0.0 and wd[b] <= 0.0:
+                        hm = _hermite_max(w_prev[b], d_prev[b], wm[b], wd[b], hh[b])
+                        if hm > w_max[b]:
+                            w_max[b] = hm
+                    if wm[b] > w_max[b]:
+                        w_max[b] = wm[b]
+                    if abs(am[b]) > acc_max[b]:
+                        acc_max[b] = abs(am[b])
+            if nbuf >= 5:
+                for b in range(G):
+                    for e in range(5):
+                        fb[e] = abuf[e, b]
+                    acc_max[b] = _acc_refine(fb, nbuf, st == nst, acc_max[b])
+            # contact forces P_k = M_k (g - phi.q'' - 2 v dphi.q' + v^2 k^2 phi.q)
+            for a in range(m):
+                for b in range(G):
+                    wdd[b] = 0.0
+                for i in range(n):
+                    p0 = phi0[a, i]
+                    d0 = 2.0 * dphi0[a, i]
+                    pk2 = p0 * kk2[i]
+                    for b in range(G):
+                        wdd[b] += p0 * qdd[i, b] - v2[b] * pk2 * q[i, b] + v[b] * d0 * qd[i, b]
+                mk = mass[klo + a]
+                for b in range(G):
+                    pk = mk * (g - wdd[b])
+                    if pk < c_min[b]:
+                        c_min[b] = pk
+            for b in range(G):
+                w_prev[b] = wm[b]
+                d_prev[b] = wd[b]
+            if st == nst:
+                break
+            node += 1
+            _shapes_at(s + 0.5 * ds, x, klo, khi, n, amp, kk, mass, g, phi1, dphi1, A1, C1, F1, L1)
+            # the end position overwrites the start's (its node outputs are done)
+            _shapes_at(s + ds, x, klo, khi, n, amp, kk, mass, g, phi0, dphi0, A0, C0, F0, L0)
+            for i in range(n):
+                for b in range(G):
+                    h2 = 0.5 * hh[b]
+                    sq[i, b] = qd[i, b]
+                    sv[i, b] = qdd[i, b]
+                    tq[i, b] = q[i, b] + h2 * qd[i, b]
+                    tv[i, b] = qd[i, b] + h2 * qdd[i, b]
+            _batch_rhs(n, G, v, v2, tq, tv, k1, omega2, damp, A1, C1, F1, L1)
+            for i in range(n):
+                for b in range(G):
+                    h2 = 0.5 * hh[b]
+                    sq[i, b] += 2.0 * tv[i, b]
+                    sv[i, b] += 2.0 * k1[i, b]
+                    tq[i, b] = q[i, b] + h2 * tv[i, b]
+                    tv[i, b] = qd[i, b] + h2 * k1[i, b]
+            _batch_rhs(n, G, v, v2, tq, tv, k1, omega2, damp, A1, C1, F1, L1)
+            for i in range(n):
+                for b in range(G):
+                    h = hh[b]
+                    sq[i, b] += 2.0 * tv[i, b]
+                    sv[i, b] += 2.0 * k1[i, b]
+                    tq[i, b] = q[i, b] + h * tv[i, b]
+                    tv[i, b] = qd[i, b] + h * k1[i, b]
+            _batch_rhs(n, G, v, v2, tq, tv, k1, omega2, damp, A0, C0, F0, L0)
+            for i in range(n):
+                for b in range(G):
+                    h6 = hh[b] / 6.0
+                    q[i, b] += h6 * (sq[i, b] + tv[i, b])
+                    qd[i, b] += h6 * (sv[i, b] + k1[i, b])
+    return w_max, acc_max, c_min
