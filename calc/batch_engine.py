@@ -5,15 +5,14 @@ task). Tasks and their answers are plain data (dicts of str, float, int, bool, l
 cross process and machine boundaries unchanged. Each answer carries the task's ``index``; the
 caller puts answers back in inventory order.
 
-Solver threads: the solver runs its speeds on ``NUMBA_NUM_THREADS`` threads (numba reads the
-variable once, when it is first imported). A worker process sets it from the task before the
-first bridge imports numba, so processes x threads stays within the cores. When ``check_bridge``
-gains a ``workers=`` argument it is passed as well (lead: simplify once it lands).
+Solver threads: every bridge runs with ``check_bridge(..., workers=threads)``, so the solver's
+thread pool of each worker process has ``threads`` threads and processes x threads stays within
+the cores. Worker processes also get ``NUMBA_NUM_THREADS`` (set before numba is first imported) so
+that numba's own threading layer, should a kernel ever use it, obeys the same count.
 """
 
 from __future__ import annotations
 
-import inspect
 import math
 import multiprocessing
 import os
@@ -120,7 +119,7 @@ def run_task(task: dict[str, Any]) -> dict[str, Any]:
         except ValidationError as err:
             raise InputError(format_validation_error(err, "<input>")) from None
         kw: dict[str, Any] = {"confirm": task.get("confirm")}
-        if task.get("threads") and "workers" in inspect.signature(check_bridge).parameters:
+        if task.get("threads"):
             kw["workers"] = int(task["threads"])
         res = check_bridge(model, **kw)
         if task.get("sha"):
