@@ -13,6 +13,7 @@ import difflib
 import hashlib
 import json
 import re
+import typing
 from pathlib import Path
 from typing import Any
 
@@ -173,13 +174,25 @@ def _fields_at(loc: tuple[Any, ...]) -> list[str]:
     """Field names of the model at a location path (for 'did you mean' suggestions)."""
     model: type[BaseModel] = BridgeInput
     for part in loc:
+        if isinstance(part, int):  # an item of a list of models: same model
+            continue
         field = model.model_fields.get(str(part))
-        ann = getattr(field, "annotation", None) if field else None
-        if isinstance(ann, type) and issubclass(ann, BaseModel):
-            model = ann
-        else:
+        ann = _model_in(getattr(field, "annotation", None) if field else None)
+        if ann is None:
             return []
+        model = ann
     return list(model.model_fields)
+
+
+def _model_in(ann: Any) -> type[BaseModel] | None:
+    """The model class inside an annotation (``M``, ``M | None``, ``list[M] | None``), or None."""
+    if isinstance(ann, type) and issubclass(ann, BaseModel):
+        return ann
+    for arg in typing.get_args(ann):
+        found = _model_in(arg)
+        if found is not None:
+            return found
+    return None
 
 
 def format_validation_error(err: ValidationError, source: str) -> str:
@@ -204,6 +217,9 @@ def format_validation_error(err: ValidationError, source: str) -> str:
         msg = "required field is missing"
     elif msg.startswith("Value error, "):
         msg = msg[len("Value error, ") :]
+        if msg.startswith("@") and ": " in msg:  # a model validator naming a field of its own
+            sub, msg = msg[1:].split(": ", 1)
+            path = sub if path == "<root>" else f"{path}.{sub}"
     elif kind in {"float_parsing", "float_type"} and "input" in e:
         msg = f"expected a number, got {e['input']!r}"
     more = len(errors) - 1
@@ -225,7 +241,23 @@ def load_input(path: str | Path) -> BridgeInput:
     return validate_input(data, str(path))
 
 
+_NEW_TRAIN_KEYS = ("n_axles", "spacing", "axle_mass", "axles", "axles_file", "hslm_b")
+"""Keys of ``train`` left out of the canonical JSON when None, so that the hash of an input in
+the paper's form is the one it had before the other train forms existed."""
+
+
+def canonical_dump(inp: BridgeInput) -> dict[str, Any]:
+    """The JSON-able mapping whose hash is :func:`canonical_sha256` (None train forms dropped)."""
+    data = inp.model_dump(mode="json")
+    tr = data.get("train")
+    if isinstance(tr, dict):
+        for key in _NEW_TRAIN_KEYS:
+            if key in tr and tr[key] is None:
+                del tr[key]
+    return data
+
+
 def canonical_sha256(inp: BridgeInput) -> str:
     """SHA-256 of the canonical JSON of a validated input (used when there is no file)."""
-    blob = json.dumps(inp.model_dump(mode="json"), sort_keys=True, separators=(",", ":"))
+    blob = json.dumps(canonical_dump(inp), sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(blob.encode()).hexdigest()

@@ -26,6 +26,7 @@ from pydantic import (
 )
 
 from calc._version import __version__
+from calc.equations import G as GRAVITY
 from calc.messages import shown
 from calc.units import DIMENSIONS, to_si
 
@@ -237,19 +238,89 @@ class Bridge(_Section):
         return self
 
 
-class Train(_Section):
-    """A train of N identical masses at equal spacing, at constant speed."""
+MIN_HSLM_B_SPACING, MAX_HSLM_B_SPACING = 2.5, 3.5
+"""HSLM-B spacing d [m]: EN 1991-2:2003 Fig. 6.13 gives 2.5 m <= d <= 3.5 m."""
+MAX_HSLM_B_FORCES = 50
+"""Cap on HSLM-B n [-]: Fig. 6.14 of EN 1991-2 gives N from 10 to 20 for spans below 7 m (its
+curves are not reproduced here); the cap is a plausibility bound of this tool."""
 
-    n_axles: Count = Field(
-        ge=1, le=MAX_AXLES, strict=True, description="Number of masses N [-]."
+Force = _quantity("force")
+Position = _quantity("length", allow_zero=True)
+
+
+class Axle(_Section):
+    """One axle of a train given as a list: position behind the leading axle and load or mass."""
+
+    position: Position = Field(
+        description="Distance behind the leading axle [m] (the leading axle at 0), >= 0."
     )
-    spacing: Spacing = Field(
-        description="Spacing l_m between consecutive masses [m], 0.3 to 500."
+    load: Force | None = Field(default=None, description="Static axle load [N] (or give mass).")
+    mass: Mass | None = Field(default=None, description="Axle mass [kg] (or give load).")
+    suspension_stiffness: Stiffness | None = Field(
+        default=None, description="Spring K_s of this sprung axle [N/m] (overrides train's)."
     )
-    axle_mass: AxleMass = Field(
-        description="Mass M of each moving mass (one axle) [kg], 500 to 200 000."
+    suspension_damping: DampingCoefficient | None = Field(
+        default=None, description="Viscous damper c_s of this axle [N s/m] (overrides train's)."
     )
-    name: str | None = Field(default=None, max_length=200, description="Train name (free text).")
+
+    @model_validator(mode="after")
+    def _load_or_mass(self) -> Axle:
+        if (self.load is None) == (self.mass is None):
+            raise ValueError("give exactly one of load or mass for the axle")
+        return self
+
+
+class HslmB(_Section):
+    """HSLM-B of EN 1991-2 §6.4.6.1.1 (Fig. 6.13): n forces of 170 kN at spacing d.
+
+    n and d come from Fig. 6.14 as functions of the span; its curves are not available to this
+    project, so the user reads them off the figure.
+    """
+
+    n: Count = Field(ge=1, le=MAX_HSLM_B_FORCES, strict=True, description="Number of forces N.")
+    d: _quantity("length", lo=MIN_HSLM_B_SPACING, hi=MAX_HSLM_B_SPACING) = Field(  # type: ignore[valid-type]
+        description="Spacing d of the forces [m], 2.5 to 3.5 (EN 1991-2 Fig. 6.13)."
+    )
+
+
+TRAIN_FORMS = ("paper", "named", "axles", "axles_file", "hslm_b")
+"""The forms of ``train:``: see :class:`Train`."""
+
+
+class Train(_Section):
+    """The train, in one of five forms (see :attr:`form`):
+
+    - ``paper``: N identical masses at equal spacing ([AK2016] §2): ``n_axles``, ``spacing``,
+      ``axle_mass``; ``name`` is then a free-text label;
+    - ``named``: a train of the library :mod:`calc.trains` by ``name`` alone (``HSLM-A4``, ``ICE2``,
+      ...);
+    - ``axles``: an inline list of axles (position behind the leading axle, load or mass);
+    - ``axles_file``: a CSV file of axles (columns position and load or mass), relative to the
+      YAML file;
+    - ``hslm_b``: EN 1991-2 HSLM-B with user-given ``{n, d}`` (Fig. 6.14 is not available).
+
+    ``suspension_stiffness`` / ``suspension_damping`` apply to every axle (an inline axle may
+    override them). :func:`calc.train_input.resolve_train` turns a Train into a
+    :class:`calc.trains.Train`.
+    """
+
+    n_axles: Count | None = Field(
+        default=None, ge=1, le=MAX_AXLES, strict=True, description="Number of masses N [-]."
+    )
+    spacing: Spacing | None = Field(
+        default=None, description="Spacing l_m between consecutive masses [m], 0.3 to 500."
+    )
+    axle_mass: AxleMass | None = Field(
+        default=None, description="Mass M of each moving mass (one axle) [kg], 500 to 200 000."
+    )
+    name: str | None = Field(
+        default=None,
+        max_length=200,
+        description=(
+            "With n_axles, axles or axles_file: a free-text label. Alone: a library train"
+            " (HSLM-A1 ... HSLM-A10, ICE2, Talgo350, AVE)."
+        ),
+    )
     suspension_stiffness: Stiffness | None = Field(
         default=None,
         description="Spring K_s of a sprung axle [N/m] (None: unsprung moving masses).",
@@ -257,12 +328,108 @@ class Train(_Section):
     suspension_damping: DampingCoefficient = Field(
         default=0.0, description="Viscous damper c_s of a sprung axle [N s/m]."
     )
+    axles: list[Axle] | None = Field(
+        default=None,
+        description="Axles in travel order from the leading axle (at most 400).",
+    )
+    axles_file: str | None = Field(
+        default=None,
+        min_length=1,
+        max_length=1000,
+        description="CSV file of axles (position, load or mass), relative to the YAML file.",
+    )
+    hslm_b: HslmB | None = Field(default=None, description="EN 1991-2 HSLM-B: {n, d}.")
+
+    @property
+    def form(self) -> str:
+        """Which of TRAIN_FORMS this train is given in."""
+        if self.n_axles is not None:
+            return "paper"
+        if self.axles is not None:
+            return "axles"
+        if self.axles_file is not None:
+            return "axles_file"
+        if self.hslm_b is not None:
+            return "hslm_b"
+        return "named"
+
+    @property
+    def is_uniform(self) -> bool:
+        """True for the paper's form (N equal masses at equal spacing)."""
+        return self.n_axles is not None
 
     @model_validator(mode="after")
-    def _damper_needs_spring(self) -> Train:
+    def _one_form(self) -> Train:
+        # "@field: problem" names the field inside train (calc.inputs.format_validation_error)
+        given = [
+            k
+            for k, v in (
+                ("n_axles", self.n_axles),
+                ("axles", self.axles),
+                ("axles_file", self.axles_file),
+                ("hslm_b", self.hslm_b),
+            )
+            if v is not None
+        ]
+        if len(given) > 1:
+            raise ValueError(
+                f"give the train in one form only, found {' and '.join(given)}"
+            )
+        paper_only = [k for k in ("spacing", "axle_mass") if getattr(self, k) is not None]
+        if given == ["n_axles"]:
+            missing = [k for k in ("spacing", "axle_mass") if getattr(self, k) is None]
+            if missing:
+                raise ValueError(f"@{missing[0]}: required field is missing")
+        elif paper_only:
+            raise ValueError("@n_axles: required field is missing")
+        if not given:
+            if self.name is None:
+                raise ValueError(
+                    "give the train: a library name (name: HSLM-A1), n_axles/spacing/axle_mass,"
+                    " axles, axles_file or hslm_b"
+                )
+            from calc.trains import UnknownTrainError, get
+
+            try:
+                get(self.name)
+            except UnknownTrainError as e:
+                hint = ""
+                if self.name.replace(" ", "").replace("_", "-").upper().startswith("HSLM-B"):
+                    hint = "; HSLM-B takes its parameters: hslm_b: {n: 10, d: 3.0 m}"
+                raise ValueError(f"@name: {e}{hint}") from None
+        if self.axles is not None:
+            from calc.trains import TrainError, from_axles
+
+            if not self.axles:
+                raise ValueError("@axles: the list is empty; a train needs at least one axle")
+            try:
+                from_axles(
+                    [a.position for a in self.axles],
+                    masses=[a.mass if a.mass is not None else a.load / GRAVITY for a in self.axles],
+                )
+            except TrainError as e:
+                raise ValueError(f"@axles: {e}") from None
         if self.suspension_damping > 0 and self.suspension_stiffness is None:
-            raise ValueError("suspension_damping needs suspension_stiffness")
+            if not (self.axles and all(a.suspension_stiffness is not None for a in self.axles)):
+                raise ValueError("suspension_damping needs suspension_stiffness")
+        if self.axles is not None:
+            for i, a in enumerate(self.axles):
+                k = a.suspension_stiffness if a.suspension_stiffness is not None else (
+                    self.suspension_stiffness
+                )
+                if (a.suspension_damping or 0.0) > 0 and k is None:
+                    raise ValueError(f"@axles.{i}: suspension_damping needs suspension_stiffness")
+            ks = [a.suspension_stiffness is not None for a in self.axles]
+            if any(ks) and not all(ks) and self.suspension_stiffness is None:
+                raise ValueError(
+                    "@axles: suspension_stiffness is given for some axles only; give it for every"
+                    " axle or once for the train"
+                )
         return self
+
+
+TrainSpec = Train
+"""The ``train:`` input model (alias of :class:`Train`, for the items of a ``trains:`` list)."""
 
 
 class Line(_Section):
@@ -594,6 +761,7 @@ class CheckResult(_Result):
 __all__ = [
     "Advisory",
     "Analysis",
+    "Axle",
     "Bridge",
     "BridgeInput",
     "Check",
@@ -603,6 +771,7 @@ __all__ = [
     "DampingInfo",
     "Harmonic",
     "History",
+    "HslmB",
     "Line",
     "OscillatorComparison",
     "RangeSweep",
@@ -611,6 +780,8 @@ __all__ = [
     "SolverSettings",
     "Spectrum",
     "SweepPeak",
+    "TRAIN_FORMS",
     "Train",
+    "TrainSpec",
     "WorkingStep",
 ]
