@@ -28,8 +28,8 @@ Rule = Callable[[Case, ClosedForm, Confirmation | None], Advisory | None]
 
 
 def beta_range(case: Case, cf: ClosedForm, conf: Confirmation | None) -> Advisory | None:
-    """beta outside the range of [AK2016] Table 1."""
-    if BETA_RANGE[0] <= cf.beta <= BETA_RANGE[1]:
+    """beta outside the range of [AK2016] Table 1 (the paper's train only)."""
+    if not cf.uniform or BETA_RANGE[0] <= cf.beta <= BETA_RANGE[1]:
         return None
     return Advisory(
         code="beta_range",
@@ -42,9 +42,9 @@ def beta_range(case: Case, cf: ClosedForm, conf: Confirmation | None) -> Advisor
 
 
 def spacing_range(case: Case, cf: ClosedForm, conf: Confirmation | None) -> Advisory | None:
-    """l_m/l outside the range of [AK2016] Table 1."""
+    """l_m/l outside the range of [AK2016] Table 1 (the paper's train only)."""
     ratio = case.solver.spacing / case.solver.span
-    if SPACING_RANGE[0] <= ratio <= SPACING_RANGE[1]:
+    if not cf.uniform or SPACING_RANGE[0] <= ratio <= SPACING_RANGE[1]:
         return None
     return Advisory(
         code="spacing_range",
@@ -70,8 +70,11 @@ def single_mass(case: Case, cf: ClosedForm, conf: Confirmation | None) -> Adviso
 
 
 def train_length(case: Case, cf: ClosedForm, conf: Confirmation | None) -> Advisory | None:
-    """A train that never fills the span (train_short) or shorter than the paper's (few_masses)."""
+    """A train that never fills the span (train_short) or shorter than the paper's (few_masses);
+    the paper's train only (general_train says how the closed form treats any other)."""
     s = case.solver
+    if not cf.uniform:
+        return None
     fits = math.floor(s.span / s.spacing) + 1
     if s.n_axles < fits:
         return Advisory(
@@ -109,6 +112,25 @@ def k_near_tie(case: Case, cf: ClosedForm, conf: Confirmation | None) -> Advisor
             f"k is a near-tie: {n2} masses give {f2:.4f} W_stat against {st.deflection:.4f}"
             f" with k = {k} ({100 * (1 - f2 / st.deflection):.2f} % less); alpha with"
             f" k = {n2} would be {eq.alpha(n2, cf.beta):.4f}."
+        ),
+    )
+
+
+def general_train(case: Case, cf: ClosedForm, conf: Confirmation | None) -> Advisory | None:
+    """A train that is not N equal masses at equal spacing: the closed form is generalised."""
+    if cf.uniform:
+        return None
+    tr = case.train_axles()
+    return Advisory(
+        code="general_train",
+        limits_eq26=True,
+        message=(
+            f"{tr.name} is not a train of equal masses at equal spacing, the only train the paper"
+            f" studied: the closed form takes l_m = lambda_1 = {cf.wavelength_1:.4g} m, the"
+            " dominant peak of the train spectrum (v_p = f_1 lambda_1), and Eq. (26) is"
+            f" generalised with alpha_k from the axle mass on the span ({cf.mass_on_span:.4g} kg"
+            f" at the static maximum, k = {cf.k}) beside alpha-bar from the mean mass"
+            f" ({cf.m_bar:.4g} kg/m); rely on the sweep."
         ),
     )
 
@@ -153,12 +175,13 @@ def primary_cancelled(case: Case, cf: ClosedForm, conf: Confirmation | None) -> 
     h1 = cf.primary
     if not h1.cancelled:
         return None
+    lm = "l_m" if cf.uniform else "lambda_1"
     return Advisory(
         code="primary_cancelled",
         limits_eq26=True,
         message=(
-            f"the primary resonance is suppressed (|cos(pi l/l_m)| = {h1.cancellation:.3f},"
-            f" l/l_m = {case.solver.span / case.solver.spacing:.3g}); harmonic"
+            f"the primary resonance is suppressed (|cos(pi l/{lm})| = {h1.cancellation:.3f},"
+            f" l/{lm} = {case.solver.span / case.solver.spacing:.3g}); harmonic"
             f" j = {cf.governing_harmonic} governs, and the sweep's primary peak is weak."
         ),
     )
@@ -182,11 +205,24 @@ def no_primary_peak(case: Case, cf: ClosedForm, conf: Confirmation | None) -> Ad
 
 
 def suspension_omega(case: Case, cf: ClosedForm) -> float | None:
-    """Omega = sqrt(K_s/M)/omega_1 of sprung axles, or None for unsprung masses."""
+    """Omega = sqrt(K_s/M)/omega_1 of sprung axles, or None for unsprung masses.
+
+    Paper's train: its one K_s and M. An axle list: the softest axle, min_i sqrt(K_s,i/M_i)."""
     tr = case.input.train
-    if tr.suspension_stiffness is None:
+    if tr.is_uniform:
+        if tr.suspension_stiffness is None:
+            return None
+        assert tr.axle_mass is not None
+        return eq.omega_ratio(tr.suspension_stiffness, tr.axle_mass, cf.omega_1)
+    k_s = case.suspension[0]
+    if k_s is None:
         return None
-    return eq.omega_ratio(tr.suspension_stiffness, tr.axle_mass, cf.omega_1)
+    import numpy as np
+
+    m = case.train_axles().masses
+    ks = np.broadcast_to(np.asarray(k_s, dtype=float), m.shape)
+    pairs = zip(ks, m, strict=True)
+    return float(min(eq.omega_ratio(float(k), float(mi), cf.omega_1) for k, mi in pairs))
 
 
 def suspension_soft(case: Case, cf: ClosedForm, conf: Confirmation | None) -> Advisory | None:
@@ -219,6 +255,7 @@ RULES: tuple[Rule, ...] = (
     single_mass,
     train_length,
     k_near_tie,
+    general_train,
     few_modes,
     damping,
     no_speed_range,

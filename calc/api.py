@@ -19,7 +19,7 @@ from typing import Any
 from calc.advisories import advise, suspension_omega
 from calc.case import build_case
 from calc.checks import CheckContext, run_checks
-from calc.closed_form import CANCELLED_BELOW, closed_form
+from calc.closed_form import CANCELLED_BELOW, closed_form, train_summary
 from calc.confirmation import confirm as run_confirmation
 from calc.inputs import InputError
 from calc.models import BridgeInput, CheckResult
@@ -86,4 +86,9 @@ def check_bridge(
         range_sweep=sweep,
         checks=checks,
         passed=all(c.passed for c in verifications) if verifications else None,
+        train=train_summary(case),
+        wavelength_1=cf.wavelength_1,
+        mass_on_span=cf.mass_on_span,
+        m_bar=cf.m_bar,
+        wavelengths=list(cf.rows),
     )

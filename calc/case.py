@@ -8,15 +8,17 @@ and masses) only has to change that function and the work estimate.
 
 from __future__ import annotations
 
+import hashlib
 import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from calc import en1991
+from calc import en1991, trains
 from calc import equations as eq
 from calc.inputs import InputError, canonical_sha256, read_input_file, validate_input
 from calc.models import BridgeInput, DampingInfo
+from calc.train_input import axles_path, resolve_suspension, resolve_train
 
 MAX_MODES = 50
 """The solver's cap on the number of modes (solver._setup)."""
@@ -54,8 +56,11 @@ _FIND_RESONANCE_EVALS = 2 * 12
 class SolverArgs:
     """The beam and train keywords of the solver's functions (SI).
 
-    Today a train of ``n_axles`` equal masses at equal ``spacing``; the next version of the solver
-    boundary takes axle positions and masses, and only this record and :func:`solver_args` change.
+    The paper's uniform train (``positions`` None): ``n_axles`` equal masses ``axle_mass`` at
+    ``spacing``, passed to the solver in that form. Any other train: ``positions`` [m] (leading
+    axle at 0) and ``masses`` [kg], passed as ``axle_positions`` / ``axle_masses``; then
+    ``spacing`` is the train's dominant resonance wavelength lambda_1 [m] and ``axle_mass`` the
+    heaviest axle [kg] (used by the work estimate and the messages only).
     """
 
     EI: float
@@ -64,27 +69,62 @@ class SolverArgs:
     n_axles: int
     spacing: float
     axle_mass: float
+    positions: tuple[float, ...] | None = None
+    masses: tuple[float, ...] | None = None
 
-    def kwargs(self) -> dict[str, float | int]:
+    @property
+    def uniform(self) -> bool:
+        """True for the paper's train of equal masses at equal spacing."""
+        return self.positions is None
+
+    def kwargs(self) -> dict[str, Any]:
         """The keywords as a dict, for ``solver.simulate(**args.kwargs(), ...)``."""
+        if self.positions is None:
+            return dict(
+                EI=self.EI,
+                rhoA=self.rhoA,
+                span=self.span,
+                n_axles=self.n_axles,
+                spacing=self.spacing,
+                axle_mass=self.axle_mass,
+            )
+        import numpy as np
+
         return dict(
             EI=self.EI,
             rhoA=self.rhoA,
             span=self.span,
-            n_axles=self.n_axles,
-            spacing=self.spacing,
-            axle_mass=self.axle_mass,
+            axle_positions=np.array(self.positions),
+            axle_masses=np.array(self.masses),
         )
 
     @property
     def train_length(self) -> float:
         """Distance from the first to the last mass [m]."""
+        if self.positions is not None:
+            return self.positions[-1] - self.positions[0]
         return (self.n_axles - 1) * self.spacing
 
     @property
     def masses_on_span(self) -> int:
         """Largest number of masses on the span at once [-]."""
+        if self.positions is not None:
+            import numpy as np
+
+            x = np.asarray(self.positions)
+            return int((np.searchsorted(x, x + self.span, side="right") - np.arange(x.size)).max())
         return min(self.n_axles, math.floor(self.span / self.spacing) + 1)
+
+    def peak_width(self, wavelength: float | None = None) -> float:
+        """Relative width in ln v of a resonance peak of the train [-].
+
+        Paper's train: 1/(N + l/l_m). Any train at wavelength lambda (default lambda_1): the
+        spectrum peak is about 1/(train length) wide in 1/lambda, so lambda/(L_t + lambda + l)
+        (the same expression for the uniform train)."""
+        if self.positions is None:
+            return 1.0 / (self.n_axles + self.span / self.spacing)
+        lam = self.spacing if wavelength is None else wavelength
+        return lam / (self.train_length + lam + self.span)
 
 
 @dataclass(frozen=True)
@@ -123,6 +163,17 @@ class Case:
     """Speeds of the range-sweep grid (before the refined peak is added)."""
     estimate: WorkEstimate | None
     """Estimated work of the sweeps (None when nothing is run)."""
+    train: trains.Train | None = None
+    """The train as axles (positions [m], loads [N]); None only for a Case built by hand."""
+    train_file_sha256: str | None = None
+    """SHA-256 of the axle CSV file of an ``axles_file`` train."""
+    suspension: tuple[Any, Any] = (None, 0.0)
+    """(K_s [N/m], c_s [N s/m]) for the solver: floats for the paper's train, per-axle arrays
+    for an axle list with per-axle values; K_s None for unsprung masses."""
+
+    def train_axles(self) -> trains.Train:
+        """The resolved train (resolved from the input when the Case was built by hand)."""
+        return self.train if self.train is not None else resolve(self.input)
 
     def solver_options(self) -> dict[str, Any]:
         """Keywords common to every solver call: ``workers=`` only when given."""
@@ -175,22 +226,130 @@ def acceleration_limit(inp: BridgeInput) -> tuple[float, str]:
     )
 
 
-def solver_args(inp: BridgeInput) -> SolverArgs:
-    """The one place that turns the input's train into the solver's train arguments."""
+UNIFORM_RTOL = 1e-9
+"""An axle list whose loads and spacings are equal to this relative tolerance is the paper's
+train (N equal masses at equal spacing) and gets the paper's closed form."""
+DOMINANT_MIN_RELATIVE = 0.4
+"""lambda_1 is the longest spectrum peak at least this strong (S / total load) that is no side
+lobe of a stronger neighbour."""
+SIDE_LOBE = 2.0
+"""A weaker peak within SIDE_LOBE x lambda / L_t (relative) of a stronger one is its side lobe."""
+MIN_CYCLES = 4.0
+"""Resonance wavelengths are searched up to the train length / MIN_CYCLES (a periodic build-up
+needs a few cycles), and at least up to the longest axle gap."""
+
+
+def resolve(inp: BridgeInput, base_dir: str | Path | None = None) -> trains.Train:
+    """The input's train as axles (:func:`calc.train_input.resolve_train`); TrainError on bad data."""
+    return resolve_train(inp.train, base_dir)
+
+
+def uniform_train(train: trains.Train) -> tuple[int, float, float] | None:
+    """(N, l_m [m], M [kg]) when the axle list is N equal masses at equal spacing, else None.
+
+    A single axle counts as uniform only in the paper's form (its l_m is an input)."""
+    x, m = train.positions, train.masses
+    if x.size < 2:
+        return None
+    gaps = x[1:] - x[:-1]
+    lm = float(x[-1] / (x.size - 1))
+    if abs(gaps.max() - gaps.min()) > UNIFORM_RTOL * lm:
+        return None
+    if abs(m.max() - m.min()) > UNIFORM_RTOL * m.max():
+        return None
+    return int(x.size), lm, float(m[0])
+
+
+def spectrum_peaks(train: trains.Train, lam_lo: float, lam_hi: float) -> list[Any]:
+    """Peaks of the train spectrum in [lam_lo, lam_hi] [m] without side lobes, longest first.
+
+    calc.signature.resonance_wavelengths (relative >= 0.25), then a weaker peak within SIDE_LOBE
+    lambda / L_t of a stronger one is dropped."""
+    from calc.signature import resonance_wavelengths
+
+    if not lam_hi > lam_lo:
+        return []
+    pk = resonance_wavelengths(train.positions, train.loads, lam_lo, lam_hi, max_peaks=200)
+    L_t = max(train.length, 1e-9)
+    keep = [
+        p
+        for p in pk
+        if not any(
+            q.relative > p.relative
+            and abs(q.wavelength - p.wavelength) < SIDE_LOBE * p.wavelength**2 / L_t
+            for q in pk
+        )
+    ]
+    return sorted(keep, key=lambda p: -p.wavelength)
+
+
+def wavelength_band(train: trains.Train) -> tuple[float, float]:
+    """Wavelengths [m] searched for lambda_1: 0.9 x the shortest axle gap to max(L_t/MIN_CYCLES,
+    1.05 x the longest gap)."""
+    gaps = train.positions[1:] - train.positions[:-1]
+    return 0.9 * float(gaps.min()), max(train.length / MIN_CYCLES, 1.05 * float(gaps.max()))
+
+
+def dominant_wavelength(train: trains.Train, span: float) -> float:
+    """lambda_1 [m] of a train that is not the paper's: the longest peak of its spectrum with
+    S/total >= DOMINANT_MIN_RELATIVE (side lobes dropped), else the strongest peak, else the mean
+    axle gap; for a single axle (no periodic load) the span."""
+    if train.n_axles < 2:
+        return span
+    peaks = spectrum_peaks(train, *wavelength_band(train))
+    strong = [p for p in peaks if p.relative >= DOMINANT_MIN_RELATIVE]
+    if strong:
+        return float(strong[0].wavelength)
+    if peaks:
+        return float(max(peaks, key=lambda p: p.relative).wavelength)
+    return train.length / (train.n_axles - 1)
+
+
+def solver_args(inp: BridgeInput, train: trains.Train | None = None) -> SolverArgs:
+    """The one place that turns the input's train into the solver's train arguments.
+
+    train: the resolved axle list (default: resolved here, relative files from the working
+    directory). The paper's form, and any axle list of equal masses at equal spacing, give the
+    paper's n_axles/spacing/axle_mass; any other train its positions and masses."""
     b, tr = inp.bridge, inp.train
+    if tr.is_uniform:
+        assert tr.n_axles is not None and tr.spacing is not None and tr.axle_mass is not None
+        return SolverArgs(
+            EI=b.EI,
+            rhoA=b.mass_per_length,
+            span=b.span,
+            n_axles=tr.n_axles,
+            spacing=tr.spacing,
+            axle_mass=tr.axle_mass,
+        )
+    if train is None:
+        train = resolve(inp)
+    u = uniform_train(train)
+    if u is not None:
+        return SolverArgs(
+            EI=b.EI, rhoA=b.mass_per_length, span=b.span, n_axles=u[0], spacing=u[1], axle_mass=u[2]
+        )
     return SolverArgs(
         EI=b.EI,
         rhoA=b.mass_per_length,
         span=b.span,
-        n_axles=tr.n_axles,
-        spacing=tr.spacing,
-        axle_mass=tr.axle_mass,
+        n_axles=train.n_axles,
+        spacing=dominant_wavelength(train, b.span),
+        axle_mass=float(train.masses.max()),
+        positions=tuple(float(v) for v in train.positions),
+        masses=tuple(float(v) for v in train.masses),
     )
 
 
-def range_grid_points(args: SolverArgs, v_lo: float, v_hi: float) -> int:
-    """Speeds of the range sweep: RANGE_POINTS_PER_PEAK per relative peak width 1/(N + l/l_m)."""
-    width = 1.0 / (args.n_axles + args.span / args.spacing)
+def range_grid_points(args: SolverArgs, v_lo: float, v_hi: float, f_1: float | None = None) -> int:
+    """Speeds of the range sweep: RANGE_POINTS_PER_PEAK per relative peak width.
+
+    Paper's train: width 1/(N + l/l_m). Any other train: the width of the narrowest peak in the
+    range, at the shortest wavelength v_lo / f_1 (f_1 [Hz] needed then)."""
+    if args.uniform or f_1 is None:
+        width = args.peak_width()
+    else:
+        width = args.peak_width(v_lo / f_1)
     n = RANGE_POINTS_PER_PEAK * math.log(v_hi / v_lo) / width
     return int(min(MAX_RANGE_POINTS, max(MIN_RANGE_POINTS, n)))
 
@@ -214,7 +373,7 @@ def _grid_steps(args: SolverArgs, n_modes: int, spp: int, lo: float, hi: float, 
 
 def _search_steps(args: SolverArgs, n_modes: int, spp: int, lo: float, hi: float) -> tuple[int, float]:
     """Passages and steps of one solver.find_resonance over [lo, hi] (coarse grid + Brent)."""
-    dlog = min(0.03, 0.5 / (args.n_axles + args.span / args.spacing))
+    dlog = min(0.03, 0.5 * args.peak_width())
     n_grid = max(9, math.ceil(math.log(hi / lo) / dlog) + 1)
     coarse = _grid_steps(args, n_modes, max(8, spp // 2), lo, hi, n_grid)
     fine = _FIND_RESONANCE_EVALS * _steps(args, n_modes, spp, math.sqrt(lo * hi))
@@ -285,32 +444,39 @@ def refuse_if_too_large(case: Case) -> None:
     if est is None:
         return
     tr, an = case.input.train, case.input.analysis
+    if tr.is_uniform:
+        shorter = f"train.n_axles (= {tr.n_axles}), raise train.spacing (= {tr.spacing:g} m)"
+        fewer = f"train.n_axles (= {tr.n_axles})"
+    else:
+        shorter = fewer = f"the train's axles (= {case.solver.n_axles})"
     if est.work > MAX_WORK:
         worst = max(est.by_stage, key=lambda s: est.by_stage[s])
         raise InputError(
             f"{case.source}: the sweeps would take about {est.work * SECONDS_PER_UNIT / 60:.3g} min"
             f" ({est.passages} passages, {est.steps:.2g} RK4 steps, most in the {worst}), above"
             f" the cap of {MAX_WORK * SECONDS_PER_UNIT / 60:.0f} min: reduce analysis.n_modes"
-            f" (= {an.n_modes}) or train.n_axles (= {tr.n_axles}), raise train.spacing"
-            f" (= {tr.spacing:g} m) or line.min_speed, or set analysis.confirm: false"
+            f" (= {an.n_modes}) or {shorter} or line.min_speed, or set analysis.confirm: false"
         )
     if est.history_bytes > MAX_HISTORY_BYTES:
         raise InputError(
             f"{case.source}: one time history would need {est.history_bytes / 1024**3:.3g} GiB"
-            f" (above the cap {MAX_HISTORY_BYTES / 1024**3:g} GiB): reduce train.n_axles"
-            f" (= {tr.n_axles}) or analysis.n_modes (= {an.n_modes}), or set analysis.confirm: false"
+            f" (above the cap {MAX_HISTORY_BYTES / 1024**3:g} GiB): reduce {fewer}"
+            f" or analysis.n_modes (= {an.n_modes}), or set analysis.confirm: false"
         )
 
 
-def _as_input(inp: BridgeInput | dict[str, Any] | str | Path) -> tuple[BridgeInput, str, str]:
+def _as_input(
+    inp: BridgeInput | dict[str, Any] | str | Path,
+) -> tuple[BridgeInput, str, str, Path | None]:
+    """(model, hash, source, directory of the input file or None)."""
     if isinstance(inp, BridgeInput):
-        return inp, canonical_sha256(inp), "<input>"
+        return inp, canonical_sha256(inp), "<input>", None
     if isinstance(inp, dict):
         model = validate_input(inp)
-        return model, canonical_sha256(model), "<input>"
+        return model, canonical_sha256(model), "<input>", None
     if isinstance(inp, (str, Path)):
         data, sha = read_input_file(inp)
-        return validate_input(data, str(inp)), sha, str(inp)
+        return validate_input(data, str(inp)), sha, str(inp), Path(inp).resolve().parent
     raise TypeError(
         f"check_bridge() takes a BridgeInput, a dict or a path, not {type(inp).__name__}"
     )
@@ -324,8 +490,24 @@ def build_case(
 ) -> Case:
     """Stage 1: validate, hash, resolve damping and the speed range, build the solver arguments,
     estimate the work and refuse a run the machine cannot finish (InputError)."""
-    model, sha, source = _as_input(inp)
-    args = solver_args(model)
+    model, sha, source, base_dir = _as_input(inp)
+    try:
+        train = resolve(model, base_dir)
+    except trains.TrainError as exc:
+        field = "train.axles_file" if model.train.axles_file is not None else "train"
+        raise InputError(f"{source}: {field}: {exc}") from None
+    file_sha = None
+    path = axles_path(model.train, base_dir)
+    if path is not None:
+        file_sha = hashlib.sha256(path.read_bytes()).hexdigest()
+    args = solver_args(model, train)
+    if model.train.is_uniform:
+        suspension: tuple[Any, Any] = (
+            model.train.suspension_stiffness,
+            model.train.suspension_damping,
+        )
+    else:
+        suspension = resolve_suspension(model.train, train.n_axles)
     rng = speed_range(model)
     do_confirm = model.analysis.confirm if confirm is None else confirm
     try:
@@ -337,7 +519,7 @@ def build_case(
         raise InputError(f"{source}: {exc}") from None
     wanted = max(model.analysis.n_modes, en1991.modes_for_acceleration(f1))
     modes = min(wanted, MAX_MODES)
-    points = range_grid_points(args, *rng) if rng is not None else 0
+    points = range_grid_points(args, *rng, f_1=f1) if rng is not None else 0
     # the lowest alpha the search range uses: every mass on the span (a lower bound of both)
     a_low = 1.0 / math.sqrt(1.0 + be * max(args.masses_on_span, args.span / args.spacing))
     est = estimate_work(model, args, vp, a_low, rng, modes, points, do_confirm)
@@ -354,6 +536,9 @@ def build_case(
         range_modes_wanted=wanted,
         range_points=points,
         estimate=est,
+        train=train,
+        train_file_sha256=file_sha,
+        suspension=suspension,
     )
     refuse_if_too_large(case)
     return case

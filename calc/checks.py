@@ -175,8 +175,9 @@ def governing_resonance(ctx: CheckContext) -> Check | None:
                 + ("lies outside the checked range" if g not in inside else "peaks lower")
             )
     if cf.primary.cancelled:
+        lm = "l_m" if s.uniform else "lambda_1"
         parts.append(
-            f"the primary resonance is cancelled (l/l_m = {s.span / s.spacing:.3g});"
+            f"the primary resonance is cancelled (l/{lm} = {s.span / s.spacing:.3g});"
             f" harmonic j = {g} governs instead"
         )
     parts.append(
@@ -261,7 +262,7 @@ def wheel_contact(ctx: CheckContext) -> Check | None:
     sw = ctx.sweep
     if sw is None:
         return None
-    weight = ctx.case.solver.axle_mass * G
+    weight = ctx.case.solver.axle_mass * G  # the heaviest axle of an axle list
     cmin = sw.contact_min
     i = min(range(len(cmin)), key=lambda k: cmin[k])
     p_min = cmin[i]
@@ -275,7 +276,8 @@ def wheel_contact(ctx: CheckContext) -> Check | None:
         )
     else:
         note = (
-            f"minimum contact force {p_min / 1e3:.2f} kN = {p_min / weight:.3f} M g at"
+            f"minimum contact force {p_min / 1e3:.2f} kN = {p_min / weight:.3f}"
+            f" {'M g' if ctx.case.solver.uniform else 'M_max g'} at"
             f" {_kmh(sw.speeds[i])}; permanent contact holds"
         )
     return Check(

@@ -11,6 +11,7 @@ from collections.abc import Callable
 from typing import Any
 
 from calc import equations as eq
+from calc.advisories import suspension_omega
 from calc.case import MAX_MODES, SEARCH_HIGH, SEARCH_LOW, SPECTRUM_POINTS, SPECTRUM_RANGE, Case
 from calc.closed_form import ClosedForm
 from calc.models import (
@@ -55,7 +56,7 @@ def confirm(case: Case, cf: ClosedForm, progress: Progress | None = None) -> Con
 
     import solver
 
-    tr = case.input.train
+    k_s, c_s = case.suspension
     n_modes = case.input.analysis.n_modes
     args = dict(case.solver.kwargs(), **case.solver_options())
     z_m, z_f = case.damping.zeta_mass, case.damping.zeta_force
@@ -113,13 +114,9 @@ def confirm(case: Case, cf: ClosedForm, progress: Progress | None = None) -> Con
         t, w = _thin(h.t, h.w_n, HISTORY_POINTS)
         histories.append(History(label=label, speed=float(v), t=t, w_n=w, daf=float(h.daf)))
     osc = None
-    if tr.suspension_stiffness is not None:
+    if k_s is not None:
         tell(0.95, "moving oscillators")
-        oargs = dict(
-            args,
-            suspension_stiffness=tr.suspension_stiffness,
-            suspension_damping=tr.suspension_damping,
-        )
+        oargs = dict(args, suspension_stiffness=k_s, suspension_damping=c_s)
         o_peak = solver.find_resonance(
             **oargs,
             v_min=0.6 * lo,
@@ -139,7 +136,7 @@ def confirm(case: Case, cf: ClosedForm, progress: Progress | None = None) -> Con
             damping=z_m,
         )
         osc = OscillatorComparison(
-            omega_ratio=eq.omega_ratio(tr.suspension_stiffness, tr.axle_mass, cf.omega_1),
+            omega_ratio=suspension_omega(case, cf) or 0.0,
             v_true=float(o_peak.speed),
             alpha_true=float(o_peak.speed) / vp,
             daf_true=float(o_peak.daf),

@@ -720,6 +720,43 @@ class RangeSweep(_Result):
     )
 
 
+class TrainSummary(_Result):
+    """The train the check ran, resolved to axles (SI: m, N, kg)."""
+
+    name: str
+    source: str = Field(description="Where the axle list comes from (citation or file).")
+    form: str = Field(description="Input form of train: paper, named, axles, axles_file, hslm_b.")
+    uniform: bool = Field(description="N equal masses at equal spacing (the paper's train).")
+    n_axles: int
+    length: float = Field(description="First to last axle [m].")
+    total_load: float = Field(description="[N]")
+    max_load: float = Field(description="Heaviest axle [N] (W_stat and the DAF use it).")
+    positions: list[float] = Field(description="Axle positions behind the leading axle [m].")
+    loads: list[float] = Field(description="Axle loads [N].")
+    file_sha256: str | None = Field(
+        default=None, description="SHA-256 of the axle CSV file (axles_file form)."
+    )
+
+
+class ResonanceWavelength(_Result):
+    """One resonance of the train on this span: a peak of the train spectrum S(lambda)."""
+
+    wavelength: float = Field(description="Resonant wavelength lambda [m].")
+    relative: float = Field(description="S(lambda) / sum of the axle loads [-].")
+    harmonic: int | None = Field(
+        default=None, description="j when lambda = lambda_1 / j (within 1 %), else None."
+    )
+    v: float = Field(description="Moving-force resonance speed f_1 lambda [m/s].")
+    v_kmh: float
+    der_factor: float = Field(description="DER span factor A(L/lambda) [-] (EN 1991-2 Annex E).")
+    cancellation: float = Field(description="|cos(pi L/lambda)| [-] ([YYH1997]).")
+    suppressed: bool = Field(description="Resonance cancelled by the span (L/lambda near 1.5, ...).")
+    v_res_k: float = Field(description="alpha_k v [m/s] (generalised Eq. 26).")
+    v_res_mean: float = Field(description="alpha_bar v [m/s] (mean occupancy).")
+    a_der: float = Field(description="DER peak deck acceleration at v [m/s^2] (pre-check only).")
+    a_lir: float = Field(description="LIR peak deck acceleration at v [m/s^2] (pre-check only).")
+
+
 class CheckResult(_Result):
     """Everything check_bridge() found, JSON-serialisable."""
 
@@ -756,6 +793,21 @@ class CheckResult(_Result):
     passed: bool | None = Field(
         default=None, description="All verifications passed (None: no checks were run)."
     )
+    train: TrainSummary | None = Field(default=None, description="The train as axles.")
+    wavelength_1: float | None = Field(
+        default=None,
+        description=(
+            "Dominant resonance wavelength lambda_1 [m]: l_m for the paper's train, else the"
+            " longest strong peak of the train spectrum; v_p = f_1 lambda_1."
+        ),
+    )
+    mass_on_span: float | None = Field(
+        default=None, description="Axle mass on the span at the static maximum [kg] (k-form)."
+    )
+    m_bar: float | None = Field(default=None, description="Mean train mass per length [kg/m].")
+    wavelengths: list[ResonanceWavelength] = Field(
+        default_factory=list, description="Resonances of the train on this span, by wavelength."
+    )
 
 
 __all__ = [
@@ -775,12 +827,14 @@ __all__ = [
     "Line",
     "OscillatorComparison",
     "RangeSweep",
+    "ResonanceWavelength",
     "MAX_AXLES",
     "Report",
     "SolverSettings",
     "Spectrum",
     "SweepPeak",
     "TRAIN_FORMS",
+    "TrainSummary",
     "Train",
     "TrainSpec",
     "WorkingStep",
