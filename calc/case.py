@@ -234,7 +234,7 @@ DOMINANT_MIN_RELATIVE = 0.4
 lobe of a stronger neighbour."""
 SIDE_LOBE = 2.0
 """A weaker peak within SIDE_LOBE x lambda / L_t (relative) of a stronger one is its side lobe."""
-MIN_CYCLES = 4.0
+MIN_CYCLES = 3.0
 """Resonance wavelengths are searched up to the train length / MIN_CYCLES (a periodic build-up
 needs a few cycles), and at least up to the longest axle gap."""
 

@@ -200,9 +200,37 @@ def _progress_printer(mode: str):  # type: ignore[no-untyped-def]
     return lines
 
 
+def _train_line(res) -> str:  # type: ignore[no-untyped-def]
+    """The summary's train line(s): the paper's three numbers, or the train's name and source."""
+    tr = res.input.train
+    if tr.is_uniform:
+        return f"  train: N = {tr.n_axles} masses of M = {tr.axle_mass:.4g} kg at l_m = {tr.spacing:g} m"
+    t = res.train
+    if t is None:  # pragma: no cover - results of check_bridge always carry the train
+        return f"  train: {tr.form}"
+    line = (
+        f"  train: {one_line(t.name)} ({t.n_axles} axles, {t.length:.2f} m,"
+        f" {t.total_load / 1e3:.0f} kN; {tr.form}) - {one_line(t.source)}"
+    )
+    if res.wavelength_1 is not None:
+        line += (
+            f"\n  lambda_1 = {res.wavelength_1:.3f} m (v_p = f_1 lambda_1), axle mass on the span"
+            f" {res.mass_on_span:.4g} kg, m-bar = {res.m_bar:.4g} kg/m"
+        )
+    for w in res.wavelengths:
+        flag = "  suppressed" if w.suppressed else ""
+        lines_j = "-" if w.harmonic is None else str(w.harmonic)
+        line += (
+            f"\n  lambda {w.wavelength:8.3f} m  j {lines_j:>2}  v {w.v_kmh:7.1f} km/h"
+            f"  A(L/lambda) {w.der_factor:.4f}  a_DER {w.a_der:.3g} m/s^2"
+            f"  a_LIR {w.a_lir:.3g} m/s^2{flag}"
+        )
+    return line
+
+
 def summary(res) -> str:  # type: ignore[no-untyped-def]
     """A readable plain-text summary of a CheckResult."""
-    b, tr = res.input.bridge, res.input.train
+    b = res.input.bridge
     zeta = f"{res.damping.zeta_mass:g}"
     if isinstance(b.damping_ratio, str):  # 'en1991-2': the value comes from the deck type
         zeta += f" ({b.damping_ratio}, {b.deck_type})"
@@ -211,7 +239,7 @@ def summary(res) -> str:  # type: ignore[no-untyped-def]
         f"bridge-check {res.version} - {title}",
         f"  span l = {b.span:g} m, EI = {b.EI:.4g} N m^2, rhoA = {b.mass_per_length:.4g} kg/m,"
         f" zeta = {zeta}",
-        f"  train: N = {tr.n_axles} masses of M = {tr.axle_mass:.4g} kg at l_m = {tr.spacing:g} m",
+        _train_line(res),
         f"  f_1 = {res.f_1:.4f} Hz (omega_1 = {res.omega_1:.4f} rad/s)",
         f"  beta = {res.beta:.4f}, k = {res.k}, alpha (Eq. 25) = {res.alpha:.4f},"
         f" alpha-bar = {res.alpha_mean:.4f}",

@@ -277,11 +277,12 @@ def _general_rows(case: Case, f1: float, a: float, am: float) -> tuple[Resonance
         v_lo, v_hi = case.speed_range
         peaks = [p for p in peaks if 0.8 * v_lo <= f1 * p.wavelength <= 1.2 * v_hi
                  or abs(p.wavelength / lam1 - 1) < HARMONIC_MATCH]
-    top = sorted(peaks, key=lambda p: -p.relative)[:MAX_ROWS]
-    if not any(abs(p.wavelength / lam1 - 1) < HARMONIC_MATCH for p in top):
-        top.append(sig.ResonancePeak(lam1, float(sig.S_train(tr.positions, tr.loads, lam1)),
-                                     float(sig.S_train(tr.positions, tr.loads, lam1))
-                                     / tr.total_load))
+    # lambda_1 itself (as found by the case stage) replaces the peak it is, so that its row's
+    # speed is v_p exactly
+    peaks = [p for p in peaks if abs(p.wavelength / lam1 - 1) >= HARMONIC_MATCH]
+    s1 = float(sig.S_train(tr.positions, tr.loads, lam1))
+    top = sorted(peaks, key=lambda p: -p.relative)[: MAX_ROWS - 1]
+    top.append(sig.ResonancePeak(lam1, s1, s1 / tr.total_load))
     rows = []
     for p in sorted(top, key=lambda p: -p.wavelength):
         ratio = lam1 / p.wavelength

@@ -50,8 +50,19 @@ def resolve_train(
     """
     form = spec.form
     if form == "paper":
-        assert spec.spacing is not None and spec.axle_mass is not None
-        return trains.uniform(spec.n_axles, spec.spacing, spec.axle_mass, name=spec.name)
+        assert spec.n_axles is not None and spec.spacing is not None
+        assert spec.axle_mass is not None
+        if spec.n_axles <= trains.MAX_TRAIN_AXLES:
+            return trains.uniform(spec.n_axles, spec.spacing, spec.axle_mass, name=spec.name)
+        # the paper's form allows up to calc.models.MAX_AXLES masses, above the axle-list cap
+        t = trains.uniform(1, spec.spacing, spec.axle_mass, name=spec.name)
+        n = spec.n_axles
+        return trains.Train(
+            t.name if spec.name else f"{n} x {spec.axle_mass:g} kg at {spec.spacing:g} m",
+            np.arange(n) * spec.spacing,
+            np.full(n, spec.axle_mass * trains.GRAVITY),
+            t.source,
+        )
     if form == "named":
         assert spec.name is not None
         return trains.get(spec.name)

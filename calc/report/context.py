@@ -14,6 +14,7 @@ import os
 from dataclasses import dataclass
 from typing import Any
 
+from calc.equations import G
 from calc.formulas import equation_parts
 from calc.models import CheckResult, WorkingStep
 from calc.report import formatting as fm
@@ -23,6 +24,10 @@ from calc.report.maths import Typeset, svg_data_uri, typeset
 
 __all__ = ["build_context"]
 
+AXLE_TABLE_MAX = 30
+"""Trains with more axles get a summary instead of the table of every axle."""
+SPECTRUM_SAMPLES = 1500
+"""Wavelengths sampled for the train-spectrum figure."""
 WORKING_WIDTH_PX = 520.0
 """Width available for one line of working [CSS px]; longer lines are split after the
 expression (``symbol = expression`` / ``= substituted = result``)."""
@@ -94,7 +99,7 @@ def _meta(res: CheckResult) -> dict[str, str]:
         "date": _text(rep.date) or _today(),
         "version": _text(res.version),
         "sha256": _text(res.input_sha256),
-        "train_name": _text(res.input.train.name),
+        "train_name": _text(res.train.name if res.train is not None else res.input.train.name),
     }
 
 
@@ -113,9 +118,7 @@ def _inputs(res: CheckResult) -> list[dict[str, str]]:
         ),
         ("Damping ratio", "ζ", "", fm.fmt_input(b.damping_ratio), "–", "bridge.damping_ratio"),
         ("Support conditions", "", "", b.support.replace("_", " "), "", "bridge.support"),
-        ("Number of moving masses", "N", "", str(t.n_axles), "–", "train.n_axles"),
-        ("Spacing of the masses", "l", "m", fm.fmt_input(t.spacing), "m", "train.spacing"),
-        ("Mass of each moving mass", "M", "", fm.fmt_input(t.axle_mass), "kg", "train.axle_mass"),
+        *_train_input_rows(res),
         (
             "Maximum line speed",
             "v",
@@ -183,6 +186,120 @@ def _inputs(res: CheckResult) -> list[dict[str, str]]:
     return [dict(zip(keys, r, strict=True)) for r in rows]
 
 
+def _train_input_rows(res: CheckResult) -> list[tuple[str, str, str, str, str, str]]:
+    """The train's rows of the input table: the paper's three numbers, or what names the train."""
+    t = res.input.train
+    if t.is_uniform:
+        return [
+            ("Number of moving masses", "N", "", str(t.n_axles), "–", "train.n_axles"),
+            ("Spacing of the masses", "l", "m", fm.fmt_input(t.spacing), "m", "train.spacing"),
+            ("Mass of each moving mass", "M", "", fm.fmt_input(t.axle_mass), "kg",
+             "train.axle_mass"),
+        ]
+    tr = res.train
+    name = tr.name if tr is not None else _text(t.name)
+    if t.form == "named":
+        rows = [("Train (library)", "", "", name, "", "train.name")]
+    elif t.form == "hslm_b":
+        assert t.hslm_b is not None
+        rows = [
+            ("HSLM-B number of forces", "N", "", str(t.hslm_b.n), "–", "train.hslm_b.n"),
+            ("HSLM-B spacing", "d", "", fm.fmt_input(t.hslm_b.d), "m", "train.hslm_b.d"),
+        ]
+    elif t.form == "axles_file":
+        rows = [("Axle file", "", "", _text(t.axles_file), "", "train.axles_file")]
+    else:
+        rows = [("Axle list", "", "", f"{len(t.axles or [])} axles", "", "train.axles")]
+    if tr is not None:
+        rows.append(("Number of axles", "n", "", str(tr.n_axles), "–", "(from the train)"))
+    return rows
+
+
+def _train(res: CheckResult) -> dict[str, Any] | None:
+    """The train section: what it is, where it comes from, its axle diagram and axle table (or a
+    summary of a long train)."""
+    tr = res.train
+    if tr is None:
+        return None
+    from calc.report import figures_train
+
+    x, p = tr.positions, tr.loads
+    gaps = [b - a for a, b in zip(x[:-1], x[1:], strict=True)]
+    axles = None
+    if tr.n_axles <= AXLE_TABLE_MAX:
+        axles = [
+            {"i": str(i + 1), "x": fm.fmt_fixed(xi, 3), "load": fm.fmt_sig(pi / 1e3, 4),
+             "mass": fm.fmt_sig(pi / G / 1e3, 4)}
+            for i, (xi, pi) in enumerate(zip(x, p, strict=True))
+        ]
+    return {
+        "name": tr.name,
+        "source": tr.source,
+        "form": tr.form,
+        "uniform": tr.uniform,
+        "n_axles": str(tr.n_axles),
+        "length": fm.fmt_fixed(tr.length, 3),
+        "total_load": fm.fmt_sig(tr.total_load / 1e3, 5),
+        "max_load": fm.fmt_sig(tr.max_load / 1e3, 4),
+        "min_load": fm.fmt_sig(min(p) / 1e3, 4),
+        "min_gap": fm.fmt_fixed(min(gaps), 3) if gaps else "–",
+        "max_gap": fm.fmt_fixed(max(gaps), 3) if gaps else "–",
+        "file_sha256": tr.file_sha256,
+        "hslm_b": tr.form == "hslm_b",
+        "diagram_svg": svg_data_uri(figures_train.axle_diagram_svg(x, p, tr.name)),
+        "axles": axles,
+        "axle_table_max": str(AXLE_TABLE_MAX),
+    }
+
+
+def _wavelengths(res: CheckResult) -> dict[str, Any] | None:
+    """The resonance wavelengths of the train on this span, and the spectrum figure."""
+    if not res.wavelengths or res.train is None or res.wavelength_1 is None:
+        return None
+    import numpy as np
+
+    from calc import signature as sig
+    from calc.report import figures_train
+
+    tr = res.train
+    rows = [
+        {
+            "wavelength": fm.fmt_fixed(w.wavelength, 3),
+            "relative": fm.fmt_fixed(w.relative, 3),
+            "j": "–" if w.harmonic is None else str(w.harmonic),
+            "v": fm.fmt_ms(w.v),
+            "v_kmh": fm.fmt_kmh(w.v),
+            "der": fm.fmt_fixed(w.der_factor, 4),
+            "cancellation": fm.fmt_fixed(w.cancellation, 3),
+            "suppressed": bool(w.suppressed),
+            "v_res_k": fm.fmt_ms(w.v_res_k),
+            "v_res_k_kmh": fm.fmt_kmh(w.v_res_k),
+            "v_res_mean": fm.fmt_ms(w.v_res_mean),
+            "v_res_mean_kmh": fm.fmt_kmh(w.v_res_mean),
+            "a_der": fm.fmt_sig(w.a_der, 3),
+            "a_lir": fm.fmt_sig(w.a_lir, 3),
+            "in_range": _in_range(res, w.v),
+        }
+        for w in res.wavelengths
+    ]
+    lam_lo = 0.8 * min(w.wavelength for w in res.wavelengths)
+    lam_hi = 1.25 * max(w.wavelength for w in res.wavelengths)
+    lam = np.linspace(lam_lo, lam_hi, SPECTRUM_SAMPLES)
+    rel = np.asarray(sig.S_train(tr.positions, tr.loads, lam)) / tr.total_load
+    der = np.asarray(sig.A_DER(res.input.bridge.span / lam))
+    marks = [
+        (w.wavelength, f"{w.wavelength:.2f} m" + (" (λ₁)" if w.harmonic == 1 else ""))
+        for w in res.wavelengths
+    ]
+    svg = figures_train.train_spectrum_svg(lam.tolist(), rel.tolist(), der.tolist(), marks)
+    return {
+        "rows": rows,
+        "lambda_1": fm.fmt_fixed(res.wavelength_1, 3),
+        "svg": svg_data_uri(svg),
+        "uniform": bool(res.train.uniform),
+    }
+
+
 def _harmonics(res: CheckResult) -> list[dict[str, Any]]:
     out = []
     for h in res.harmonics:
@@ -224,9 +341,11 @@ def _confirmation(res: CheckResult) -> dict[str, Any] | None:
     def err(a: float) -> str:
         return fm.fmt_pct(100.0 * (a - c.alpha_true) / c.alpha_true)
 
+    general = res.train is not None and not res.train.uniform
     alpha_rows = [
         {
-            "method": "Eq. (25)/(26), k masses",
+            "method": "α_k, mass on the span (Eq. (25) generalised)" if general
+            else "Eq. (25)/(26), k masses",
             "alpha": fm.fmt_alpha(res.alpha),
             "v": fm.fmt_ms(res.v_res),
             "v_kmh": fm.fmt_kmh(res.v_res),
@@ -234,7 +353,7 @@ def _confirmation(res: CheckResult) -> dict[str, Any] | None:
             "ref": "[AK2016] Eq. (25), (26)",
         },
         {
-            "method": "mean occupancy ᾱ",
+            "method": "mean train mass ᾱ" if general else "mean occupancy ᾱ",
             "alpha": fm.fmt_alpha(res.alpha_mean),
             "v": fm.fmt_ms(res.v_res_mean),
             "v_kmh": fm.fmt_kmh(res.v_res_mean),
@@ -438,13 +557,16 @@ def _in_range(res: CheckResult, v: float) -> bool | None:
 def _assumptions(res: CheckResult) -> list[str]:
     """The model's assumptions as sentences, each true of this input (never contradicting it)."""
     t, an = res.input.train, res.input.analysis
-    sprung = t.suspension_stiffness is not None
+    sprung = res.suspension_omega is not None or t.suspension_stiffness is not None
+    ks = (
+        fm.fmt_input(t.suspension_stiffness) if t.suspension_stiffness is not None else "per axle"
+    )
     if not sprung:
         load = "moving masses without suspension (not oscillators)"
     else:
         load = (
             "Eq. (26) and the design checks treat the axles as moving masses; the sprung axles"
-            f" (K_s = {fm.fmt_input(t.suspension_stiffness)} N/m) "
+            f" (K_s = {ks} N/m) "
             + ("are compared as moving oscillators in section 5" if an.confirm
                else "are not run as oscillators (analysis.confirm is false)")
         )
@@ -456,25 +578,46 @@ def _assumptions(res: CheckResult) -> list[str]:
         " shapes √(2/(ρA l)) sin(iπx/l) [AK2016] §4.",
         f"Permanent contact between the masses and the beam; no track irregularity; {load}"
         " [AK2016] §2.",
-        f"N = {t.n_axles} equal masses at equal spacing, all at the same constant speed; the first"
-        " mass enters at x = 0 at t = 0, the beam at rest.",
+        _train_assumption(res),
         f"{n} mode{'s' if n != 1 else ''} in the coupled equations of motion (the paper uses 3);"
         f" modal damping ratio ζ = {fm.fmt_input(res.input.bridge.damping_ratio)}"
         " (the paper: undamped).",
     ]
 
 
+def _train_assumption(res: CheckResult) -> str:
+    tr = res.train
+    if tr is None or res.input.train.is_uniform:
+        return (
+            f"N = {res.input.train.n_axles} equal masses at equal spacing, all at the same constant"
+            " speed; the first mass enters at x = 0 at t = 0, the beam at rest."
+        )
+    kind = (
+        "equal masses at equal spacing"
+        if tr.uniform
+        else "axles of unequal spacing or load (section 3.1); the closed form is generalised"
+    )
+    return (
+        f"The train {tr.name}: {tr.n_axles} {kind}, each axle a moving mass of its static load"
+        " over g, all at the same constant speed; the leading axle enters at x = 0 at t = 0, the"
+        " beam at rest."
+    )
+
+
 def build_context(res: CheckResult) -> dict[str, Any]:
     """Everything the note template needs, from a ``CheckResult``."""
     b, t = res.input.bridge, res.input.train
     steps = [_step(ws) for ws in res.working]
-    k_fig = svg_data_uri(plots.train_position_svg(b.span, list(res.k_positions), t.spacing))
+    lm = t.spacing if t.spacing is not None else (res.wavelength_1 or b.span)
+    k_fig = svg_data_uri(plots.train_position_svg(b.span, list(res.k_positions), lm))
     steps = [Step(**{**s.__dict__, "figure": k_fig}) if s.symbol == "k" else s for s in steps]
     conf = _confirmation(res)
     primary = next((h for h in res.harmonics if h.j == 1), None)
     summary = [
         {
-            "method": "Eq. (26), α from k",
+            "method": "Eq. (26) generalised, α_k from the mass on the span"
+            if res.train is not None and not res.train.uniform
+            else "Eq. (26), α from k",
             "alpha": fm.fmt_alpha(res.alpha),
             "v": fm.fmt_ms(res.v_res),
             "v_kmh": fm.fmt_kmh(res.v_res),
@@ -549,7 +692,7 @@ def build_context(res: CheckResult) -> dict[str, Any]:
         "analysis": {
             "n_modes": str(res.input.analysis.n_modes),
             "damping": fm.fmt_input(b.damping_ratio),
-            "n_axles": str(t.n_axles),
+            "n_axles": str(res.train.n_axles if res.train is not None else t.n_axles),
             "confirm": bool(res.input.analysis.confirm),
         },
         "steps": steps,
@@ -569,4 +712,7 @@ def build_context(res: CheckResult) -> dict[str, Any]:
             "v_max_kmh": fm.fmt_kmh(res.speed_range[1]),
         },
         "validation": _validation(),
+        "train": _train(res),
+        "wavelengths": _wavelengths(res),
+        "general": res.train is not None and not res.train.uniform,
     }
