@@ -171,9 +171,12 @@ class Case:
     """(K_s [N/m], c_s [N s/m]) for the solver: floats for the paper's train, per-axle arrays
     for an axle list with per-axle values; K_s None for unsprung masses."""
 
+    base_dir: Path | None = None
+    """Directory of the input file (relative axle files are read from it); None for a mapping."""
+
     def train_axles(self) -> trains.Train:
         """The resolved train (resolved from the input when the Case was built by hand)."""
-        return self.train if self.train is not None else resolve(self.input)
+        return self.train if self.train is not None else resolve(self.input, self.base_dir)
 
     def solver_options(self) -> dict[str, Any]:
         """Keywords common to every solver call: ``workers=`` only when given."""
@@ -539,6 +542,7 @@ def build_case(
         train=train,
         train_file_sha256=file_sha,
         suspension=suspension,
+        base_dir=base_dir,
     )
     refuse_if_too_large(case)
     return case

@@ -608,7 +608,12 @@ def build_context(res: CheckResult) -> dict[str, Any]:
     """Everything the note template needs, from a ``CheckResult``."""
     b, t = res.input.bridge, res.input.train
     steps = [_step(ws) for ws in res.working]
-    lm = t.spacing if t.spacing is not None else (res.wavelength_1 or b.span)
+    if t.spacing is not None:
+        lm = t.spacing
+    elif len(res.k_positions) >= 2:  # the figure dimensions the gap of its first two axles
+        lm = abs(res.k_positions[0] - res.k_positions[1])
+    else:
+        lm = res.wavelength_1 or b.span
     k_fig = svg_data_uri(plots.train_position_svg(b.span, list(res.k_positions), lm))
     steps = [Step(**{**s.__dict__, "figure": k_fig}) if s.symbol == "k" else s for s in steps]
     conf = _confirmation(res)

@@ -88,7 +88,7 @@ def train_spectrum_svg(
 
     with mpl.rc_context(_RC):
         fig = _figure(2.3)
-        ax = fig.add_axes((0.08, 0.18, 0.82, 0.72))
+        ax = fig.add_axes((0.08, 0.18, 0.82, 0.66))
         ax.plot(wavelengths, relative, color="#2166ac", label="train spectrum S(λ)/ΣP")
         ax.set_xlabel("wavelength λ = v / f₁ [m]")
         ax.set_ylabel("S(λ)/ΣP [-]")
@@ -101,8 +101,9 @@ def train_spectrum_svg(
         ax2.set_ylim(bottom=0.0)
         for lam, label in marks:
             ax.axvline(lam, color="#4d4d4d", ls=":", lw=0.8)
-            ax.text(lam, 1.0, f" {label}", rotation=90, va="top", ha="left", fontsize=6.5)
+            ax.text(lam, 1.02, f" {label}", rotation=90, va="top", ha="left", fontsize=6.5)
         h1, l1 = ax.get_legend_handles_labels()
         h2, l2 = ax2.get_legend_handles_labels()
-        ax.legend(h1 + h2, l1 + l2, loc="upper left", frameon=False)
+        ax.legend(h1 + h2, l1 + l2, loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=2,
+                  frameon=False)
         return _svg(fig)
