@@ -14,6 +14,13 @@ train:
   n_axles: 15                # N: number of equal moving masses (integer, 1..1000)
   spacing: 6 m               # l_m: distance between consecutive masses (length, > 0)
   axle_mass: 17 t            # M: mass of each moving mass (mass, > 0)
+  # ... or, instead of n_axles/spacing/axle_mass, exactly one of:
+  # name: HSLM-A4            # alone: a library train (HSLM-A1..A10, ICE2, Talgo350, AVE)
+  # axles:                   # an axle list, positions behind the leading axle
+  #   - {position: 0 m, load: 170 kN}
+  #   - {position: 3 m, mass: 17 t}
+  # axles_file: my-train.csv # a CSV (position, load or mass), relative to this file
+  # hslm_b: {n: 12, d: 3 m}  # EN 1991-2 HSLM-B, N and d read off Fig. 6.14
 
 line:                        # optional section
   max_speed: 300 km/h        # maximum line speed (speed, > 0)

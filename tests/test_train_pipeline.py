@@ -253,3 +253,39 @@ def test_cli_summary_names_the_library_train(capsys):
     assert "train: HSLM-A4 (44 axles" in text and "EN 1991-2:2003" in text
     assert "lambda_1 = 20.9" in text
     yaml.safe_dump(res.model_dump(mode="json"))  # the result stays serialisable
+
+
+@pytest.mark.parametrize(
+    ("name", "f1_comment", "lam1_lo", "lam1_hi"),
+    [
+        ("hslm_a1_40m.yaml", 3.0, 0.99 * 18.0, 18.0),  # EN 1991-2 Table 6.3: D = 18 m
+        ("axle_file_25m.yaml", 3.97, 17.0, 22.0),  # coaches of 22 m (my-train.csv)
+        ("axle_list_20m.yaml", None, 0.0, 1e9),
+    ],
+)
+def test_train_examples_run(name, f1_comment, lam1_lo, lam1_hi):
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    res = check_bridge(root / "examples" / name, confirm=False)
+    assert not res.train.uniform
+    if f1_comment is not None:  # the frequency stated in the example's comments
+        assert res.f_1 == pytest.approx(f1_comment, abs=0.01)
+    assert lam1_lo < res.wavelength_1 < lam1_hi
+
+
+@pytest.mark.parametrize("i", [1, 10])
+def test_hslm_moving_mass_resonance_between_alpha_k_and_one(i):
+    """The README's HSLM-A table (20 m, 15 t/m, f_1 = 5 Hz, undamped): the sweep's primary
+    moving-mass peak lies below the moving-force speed f_1 lambda_1 and above the k-form's
+    alpha_k v_p; the mean-mass alpha-bar is within 1 % of it (as found: +0.67 %, -0.24 %)."""
+    span, rhoA, f1 = 20.0, 15000.0, 5.0
+    bridge = {"span": span, "EI": rhoA * (2 * f1 * span**2 / math.pi) ** 2,
+              "mass_per_length": rhoA}
+    res = check_bridge({"bridge": bridge, "train": {"name": f"HSLM-A{i}"},
+                        "analysis": {"confirm": True}})
+    c = res.confirmation
+    assert c.peak_inside and c.convergence.converged
+    assert res.alpha < c.alpha_true < 1.0
+    assert abs(c.err_mean_pct) < 1.0
+    assert c.err_eq26_pct == pytest.approx(100 * (res.alpha - c.alpha_true) / c.alpha_true)
