@@ -121,13 +121,18 @@ def general_train(case: Case, cf: ClosedForm, conf: Confirmation | None) -> Advi
     if cf.uniform:
         return None
     tr = case.train_axles()
+    lam = (
+        "a single axle has no spectrum peak, so lambda_1 is set to the span"
+        if tr.n_axles < 2
+        else "the dominant peak of the train spectrum"
+    )
     return Advisory(
         code="general_train",
         limits_eq26=True,
         message=(
             f"{tr.name} is not a train of equal masses at equal spacing, the only train the paper"
-            f" studied: the closed form takes l_m = lambda_1 = {cf.wavelength_1:.4g} m, the"
-            " dominant peak of the train spectrum (v_p = f_1 lambda_1), and Eq. (26) is"
+            f" studied: the closed form takes l_m = lambda_1 = {cf.wavelength_1:.4g} m, {lam}"
+            " (v_p = f_1 lambda_1), and Eq. (26) is"
             f" generalised with alpha_k from the axle mass on the span ({cf.mass_on_span:.4g} kg"
             f" at the static maximum, k = {cf.k}) beside alpha-bar from the mean mass"
             f" ({cf.m_bar:.4g} kg/m); rely on the sweep."

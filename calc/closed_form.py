@@ -21,7 +21,7 @@ from calc import signature as sig
 from calc.case import Case, spectrum_peaks, wavelength_band
 from calc.formulas import latex_number, working_step
 from calc.models import Harmonic, ResonanceWavelength, TrainSummary, WorkingStep
-from calc.static import StaticMax, static_max
+from calc.static import StaticMax, static_max, static_max_axles
 
 CANCELLED_BELOW = 0.1
 """A harmonic whose cancellation factor |cos(pi j l/l_m)| is below this is 'suppressed'."""
@@ -324,8 +324,7 @@ def closed_form_general(case: Case) -> ClosedForm:
     l, EI, rhoA, lam1 = s.span, s.EI, s.rhoA, s.spacing
     w1 = eq.omega_n(1, l, EI, rhoA)
     f1 = eq.f_n(w1)
-    mc = sig.mass_correction(tr.positions, tr.loads, l, rhoA, masses=tr.masses)
-    st = mc.static
+    st = static_max_axles(tr.positions, tr.loads, l, masses=tr.masses)
     k = st.k
     mass_on = st.mass_on_span
     be = (mass_on / k) / (rhoA * l)

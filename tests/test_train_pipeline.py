@@ -289,3 +289,15 @@ def test_hslm_moving_mass_resonance_between_alpha_k_and_one(i):
     assert res.alpha < c.alpha_true < 1.0
     assert abs(c.err_mean_pct) < 1.0
     assert c.err_eq26_pct == pytest.approx(100 * (res.alpha - c.alpha_true) / c.alpha_true)
+
+
+def test_a_single_axle_as_a_list_runs():
+    res = _run({"axles": [{"position": 0, "load": "200 kN"}]})
+    assert res.k == 1 and res.wavelength_1 == 40.0
+    # one axle stays on the span while it crosses: alpha_k = alpha-bar = (1 + M/(rhoA l))^-1/2
+    assert res.alpha == res.alpha_mean == pytest.approx((1 + 200e3 / G / 800e3) ** -0.5)
+    codes = {w.code for w in res.warnings}
+    assert {"single_mass", "general_train"} <= codes
+    assert "single axle has no spectrum peak" in next(
+        w.message for w in res.warnings if w.code == "general_train"
+    )
