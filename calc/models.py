@@ -172,6 +172,10 @@ DampingRatio = Annotated[
 ]
 
 
+MIN_SPEED_STEP, MAX_SPEED_STEP = 0.1 / 3.6, 10.0
+"""Accepted analysis.speed_step [m/s] (0.1 to 36 km/h): bounds of this tool, not a standard."""
+
+
 class _Section(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
@@ -204,6 +208,26 @@ class Bridge(_Section):
     support: str = Field(
         default="simply_supported",
         description="Support conditions; only 'simply_supported' is implemented.",
+    )
+    classification_factor: Ratio = Field(
+        default=1.0,
+        gt=0.0,
+        le=2.0,
+        description=(
+            "Classification factor alpha applied to LM71, EN 1991-2 6.3.2(3) [-] (recommended"
+            " 1.0; the standard lists 0.75 ... 1.46)."
+        ),
+    )
+    track_maintenance: Literal["careful", "standard"] = Field(
+        default="standard",
+        description=(
+            "Track maintenance for the dynamic factor of EN 1991-2 6.4.5.2: 'careful' -> Phi_2,"
+            " 'standard' -> Phi_3 (the default: the larger factor)."
+        ),
+    )
+    determinant_length: Span | None = Field(
+        default=None,
+        description="Determinant length L_Phi [m] of EN 1991-2 Table 6.2 (default: the span).",
     )
 
     @field_validator("support")
@@ -308,6 +332,39 @@ class Analysis(_Section):
     confirm: bool = Field(
         default=True, strict=True, description="Confirm Eq. (26) with a moving-mass speed sweep."
     )
+    models: list[Literal["force", "mass"]] = Field(
+        default_factory=lambda: ["force", "mass"],
+        min_length=1,
+        max_length=2,
+        description=(
+            "Axle models of the EN 1991-2 dynamic check over trains: 'force' (moving forces, with"
+            " the additional damping of Eq. 6.13 for L < 30 m) and/or 'mass' (moving masses)."
+        ),
+    )
+    speed_step: Speed = Field(
+        default=1.0 / 3.6,
+        description=(
+            "Speed step of the dynamic check over trains [m/s] (default 1 km/h); every peak is"
+            " refined to 0.1 km/h."
+        ),
+    )
+
+    @field_validator("models")
+    @classmethod
+    def _unique_models(cls, v: list[str]) -> list[str]:
+        if len(set(v)) != len(v):
+            raise ValueError("models must not repeat")
+        return v
+
+    @field_validator("speed_step")
+    @classmethod
+    def _step_bounds(cls, v: float) -> float:
+        if not (MIN_SPEED_STEP <= v <= MAX_SPEED_STEP):
+            raise ValueError(
+                f"speed_step {v:g} m/s is outside {MIN_SPEED_STEP:g}-{MAX_SPEED_STEP:g} m/s"
+                f" (0.1-36 km/h)"
+            )
+        return v
 
     @field_validator("harmonics")
     @classmethod
@@ -350,6 +407,15 @@ class BridgeInput(_Section):
 
     bridge: Bridge
     train: Train
+    trains: list[Annotated[str, Field(min_length=1, max_length=200)] | Train] | None = Field(
+        default=None,
+        min_length=1,
+        max_length=40,
+        description=(
+            "Trains of the EN 1991-2 dynamic check: library names ('HSLM-A' = HSLM-A1 ... A10,"
+            " 'HSLM-A4', 'ICE2', ...) or trains in any form of train:."
+        ),
+    )
     line: Line = Field(default_factory=Line)
     analysis: Analysis = Field(default_factory=Analysis)
     report: Report = Field(default_factory=Report)
@@ -498,6 +564,11 @@ class Check(_Result):
     reference: str
     note: str = ""
     governing_harmonic: int | None = None
+    train: str | None = Field(default=None, description="Governing train (dynamic checks).")
+    model: Literal["force", "mass"] | None = Field(
+        default=None, description="Governing axle model (dynamic checks)."
+    )
+    speed: float | None = Field(default=None, description="Governing speed [m/s].")
 
     @property
     def status(self) -> str:
@@ -553,6 +624,133 @@ class RangeSweep(_Result):
     )
 
 
+class TrainRun(_Result):
+    """One train under one axle model over the checked speed range (EN 1991-2 §6.4.6)."""
+
+    train: str
+    model: Literal["force", "mass"]
+    damping: float = Field(description="Damping ratio of these runs [-] (force: with Eq. 6.13).")
+    speeds: list[float] = Field(description="Speeds, the grid and the refined ones, sorted [m/s].")
+    acc_max: list[float] = Field(description="Peak |midspan deck acceleration| [m/s^2].")
+    w_max: list[float] = Field(description="Peak midspan deflection [m], positive down.")
+    phi_dyn: list[float] = Field(description="w_max / y_stat - 1 [-], EN 1991-2 6.4.6.5(3).")
+    contact_min: list[float] = Field(description="Minimum axle contact force [N] (mass model).")
+    acc_peak: float = Field(description="Largest acc_max [m/s^2].")
+    acc_peak_speed: float = Field(description="Its speed [m/s].")
+    w_peak: float = Field(description="Largest w_max [m].")
+    w_peak_speed: float = Field(description="Its speed [m/s].")
+    phi_dyn_max: float = Field(description="w_peak / y_stat - 1 [-].")
+    daf_peak: float = Field(
+        description="W/W_stat (paper's DAF): w_peak / (M_max g l^3/48 EI) of the heaviest axle."
+    )
+    acc_peak_speeds: list[float] = Field(
+        description="Speeds of the refined local maxima of acc_max [m/s]."
+    )
+
+
+class TrainResonance(_Result):
+    """A resonance of a train: dominant wavelength of its signature and the speeds it gives."""
+
+    wavelength: float = Field(description="lambda [m] (HSLM-A: the coach length D).")
+    relative: float = Field(description="Signature peak / total load [-].")
+    v_force: float = Field(description="f_1 lambda [m/s], moving forces.")
+    v_mass: float = Field(description="alpha_k f_1 lambda [m/s], mass-corrected (Eq. 25 gen.).")
+    v_mass_bar: float = Field(description="alpha_bar f_1 lambda [m/s], mean occupancy.")
+    suppressed: bool = Field(description="|cos(pi L/lambda)| < 0.2 (L/lambda near 1.5, 2.5 ...).")
+    v_sweep: float | None = Field(
+        default=None, description="Nearest refined acceleration peak of the sweep [m/s]."
+    )
+
+
+class DynamicTrain(_Result):
+    """One train of the dynamic check: its static effects, pre-checks and runs."""
+
+    name: str
+    source: str
+    n_axles: int
+    length: float = Field(description="First to last axle [m].")
+    total_load: float = Field(description="[N]")
+    y_stat: float = Field(description="Static maximum midspan deflection of this train [m].")
+    m_stat: float = Field(description="Static maximum midspan moment of this train [N m].")
+    alpha_k: float = Field(description="Mass correction of the resonance speed [-].")
+    alpha_bar: float = Field(description="Mean-occupancy mass correction [-].")
+    resonances: list[TrainResonance]
+    der_peak: float = Field(description="DER estimate of the peak acceleration [m/s^2].")
+    der_speed: float = Field(description="[m/s]")
+    lir_peak: float = Field(description="LIR estimate of the peak acceleration [m/s^2].")
+    lir_speed: float = Field(description="[m/s]")
+    runs: list[TrainRun]
+
+
+class Governing(_Result):
+    """Where an envelope value comes from."""
+
+    train: str
+    model: Literal["force", "mass"]
+    speed: float = Field(description="[m/s]")
+    value: float
+
+
+class DesignEffect(_Result):
+    """EN 1991-2 6.4.6.5(3): (1 + phi'dyn + phi''/2) x train effect against Phi x alpha x LM71."""
+
+    effect: Literal["deflection", "moment"]
+    unit: str
+    train: str = Field(description="Train with the largest (1 + phi'dyn + phi''/2) x effect.")
+    model: Literal["force", "mass"]
+    phi_dyn: float = Field(description="phi'dyn of that train (from the deflection) [-].")
+    train_static: float = Field(description="Static effect of that train.")
+    train_value: float = Field(description="(1 + phi'dyn + phi''/2) x train_static.")
+    lm71_static: float = Field(description="LM71 static effect, alpha = 1.")
+    lm71_value: float = Field(description="Phi x alpha x lm71_static.")
+    governs: Literal["train", "LM71"]
+
+
+class DynamicResult(_Result):
+    """The EN 1991-2 §6.4 dynamic check of the span over a set of trains and axle models."""
+
+    models: list[Literal["force", "mass"]]
+    v_min: float = Field(description="[m/s]")
+    v_max: float = Field(description="[m/s]")
+    speed_step: float = Field(description="Grid step [m/s].")
+    refine_step: float = Field(description="Finest step of the peak refinement [m/s].")
+    n_modes: int
+    modes_wanted: int
+    zeta_force: float
+    zeta_mass: float
+    delta_zeta: float
+    acc_limit: float = Field(description="[m/s^2]")
+    acc_limit_ref: str
+    trains: list[DynamicTrain]
+    envelope_speeds: list[float] = Field(description="Common grid [m/s].")
+    envelope_acc: list[float] = Field(description="Max over trains and models [m/s^2].")
+    envelope_w: list[float] = Field(description="Max over trains and models [m].")
+    acceleration: Governing
+    acceleration_by_model: dict[str, Governing]
+    deflection: Governing
+    phi_dyn: Governing
+    L_phi: float = Field(description="Determinant length [m].")
+    phi: float = Field(description="Phi_2 or Phi_3 [-].")
+    phi_name: str
+    phi_dd: float = Field(description="phi'' of Annex C at the design speed [-].")
+    alpha: float = Field(description="Classification factor [-].")
+    design: list[DesignEffect]
+    wall_time: float = Field(description="Wall time of the runs [s].")
+
+
+ROW_COLUMNS = (
+    "train",
+    "model",
+    "speed [m/s]",
+    "speed [km/h]",
+    "acceleration [m/s^2]",
+    "deflection [m]",
+    "phi_dyn [-]",
+    "contact_min [N]",
+)
+"""Columns of CheckResult.rows() and of the CLI's --csv file, units in brackets."""
+
+
 class CheckResult(_Result):
     """Everything check_bridge() found, JSON-serialisable."""
 
@@ -589,6 +787,33 @@ class CheckResult(_Result):
     passed: bool | None = Field(
         default=None, description="All verifications passed (None: no checks were run)."
     )
+    dynamic: DynamicResult | None = Field(
+        default=None, description="EN 1991-2 §6.4 dynamic check over trains (None: not run)."
+    )
+
+    def rows(self) -> list[dict[str, str | float]]:
+        """One record per train x model x speed of the dynamic check (keys: ROW_COLUMNS).
+
+        Plain dicts of str and float, SI except the km/h column; empty without a dynamic check.
+        """
+        out: list[dict[str, str | float]] = []
+        if self.dynamic is None:
+            return out
+        for t in self.dynamic.trains:
+            for r in t.runs:
+                for i, v in enumerate(r.speeds):
+                    vals = (t.name, r.model, v, v * 3.6, r.acc_max[i], r.w_max[i],
+                            r.phi_dyn[i], r.contact_min[i])
+                    out.append(dict(zip(ROW_COLUMNS, vals, strict=True)))
+        return out
+
+    def dataframe(self) -> Any:
+        """rows() as a pandas DataFrame (pandas is optional: ImportError names it if missing)."""
+        try:
+            import pandas as pd
+        except ImportError:
+            raise ImportError("CheckResult.dataframe() needs pandas (pip install pandas)") from None
+        return pd.DataFrame(self.rows(), columns=list(ROW_COLUMNS))
 
 
 __all__ = [
@@ -601,16 +826,23 @@ __all__ = [
     "Confirmation",
     "Convergence",
     "DampingInfo",
+    "DesignEffect",
+    "DynamicResult",
+    "DynamicTrain",
+    "Governing",
     "Harmonic",
     "History",
     "Line",
     "OscillatorComparison",
     "RangeSweep",
+    "ROW_COLUMNS",
     "MAX_AXLES",
     "Report",
     "SolverSettings",
     "Spectrum",
     "SweepPeak",
     "Train",
+    "TrainResonance",
+    "TrainRun",
     "WorkingStep",
 ]
