@@ -6,7 +6,8 @@ The solver (numba, scipy) is imported only when a confirmation is asked for.
 check_bridge() is a list of stages, each a module with one frozen, typed result:
 case (:mod:`calc.case`) -> closed form (:mod:`calc.closed_form`) -> confirmation
 (:mod:`calc.confirmation`) -> advisories (:mod:`calc.advisories`) -> range sweep
-(:mod:`calc.range_sweep`) -> checks (:mod:`calc.checks`). The advisories run after the
+(:mod:`calc.range_sweep`) -> EN 1991-2 dynamic check over trains (:mod:`calc.dynamic`) -> checks
+(:mod:`calc.checks`). The advisories run after the
 confirmation because two of their rules read it.
 """
 
@@ -21,6 +22,7 @@ from calc.case import build_case
 from calc.checks import CheckContext, run_checks
 from calc.closed_form import CANCELLED_BELOW, closed_form
 from calc.confirmation import confirm as run_confirmation
+from calc.dynamic import run_dynamic
 from calc.inputs import InputError
 from calc.models import BridgeInput, CheckResult
 from calc.range_sweep import range_sweep as run_range_sweep
@@ -59,7 +61,14 @@ def check_bridge(
         sweep = run_range_sweep(case, cf)
     except ValueError as exc:
         raise InputError(f"{case.source}: the speed-range sweep cannot run: {exc}") from None
-    checks = run_checks(CheckContext(case, cf, warnings, conf, sweep))
+    try:
+        dyn = run_dynamic(case, cf, progress)
+    except ValueError as exc:
+        if isinstance(exc, InputError):
+            raise
+        raise InputError(f"{case.source}: the dynamic check cannot run: {exc}") from None
+    warnings = (*warnings, *dyn.advisories)
+    checks = run_checks(CheckContext(case, cf, warnings, conf, sweep, dyn.result))
     verifications = [c for c in checks if not c.informative]
     return CheckResult(
         input=case.input,
@@ -86,4 +95,5 @@ def check_bridge(
         range_sweep=sweep,
         checks=checks,
         passed=all(c.passed for c in verifications) if verifications else None,
+        dynamic=dyn.result,
     )

@@ -29,7 +29,14 @@ from calc.case import (
 )
 from calc.closed_form import ClosedForm
 from calc.equations import G, ms_to_kmh
-from calc.models import Advisory, Check, Confirmation, RangeSweep
+from calc.dynamic_checks import (
+    deck_acceleration_envelope,
+    deflection,
+    dynamic_analysis_required,
+    dynamic_factor,
+    frequency_band,
+)
+from calc.models import Advisory, Check, Confirmation, DynamicResult, RangeSweep
 from calc.range_sweep import PEAK_PROMINENCE, nearest_harmonic
 
 __all__ = [
@@ -39,6 +46,10 @@ __all__ = [
     "acceleration_limit",
     "applicability",
     "deck_acceleration",
+    "deflection",
+    "dynamic_analysis_required",
+    "dynamic_factor",
+    "frequency_band",
     "governing_resonance",
     "peak_daf",
     "resolve_damping",
@@ -63,6 +74,8 @@ class CheckContext:
     advisories: tuple[Advisory, ...]
     confirmation: Confirmation | None
     sweep: RangeSweep | None
+    dynamic: DynamicResult | None = None
+    """The EN 1991-2 dynamic check over trains (:mod:`calc.dynamic`), None when not run."""
 
 
 def _kmh(v: float) -> str:
@@ -220,7 +233,15 @@ def peak_daf(ctx: CheckContext) -> Check | None:
 
 
 def deck_acceleration(ctx: CheckContext) -> Check | None:
-    """Check 4: the peak deck acceleration against its limit (EN 1990 A2.4.4.2.1)."""
+    """Check 4: the peak deck acceleration against its limit (EN 1990 A2.4.4.2.1); with the
+    dynamic check over trains, the envelope of all trains and models (and the paper's train)."""
+    paper = _deck_acceleration_paper(ctx)
+    if ctx.dynamic is not None:
+        return deck_acceleration_envelope(ctx, paper)
+    return paper
+
+
+def _deck_acceleration_paper(ctx: CheckContext) -> Check | None:
     sw = ctx.sweep
     if sw is None:
         return None
@@ -321,6 +342,10 @@ CHECKS: tuple[tuple[str, Callable[[CheckContext], Check | None]], ...] = (
     ("deck_acceleration", deck_acceleration),
     ("wheel_contact", wheel_contact),
     ("applicability", applicability),
+    ("frequency_band", frequency_band),
+    ("dynamic_analysis_required", dynamic_analysis_required),
+    ("dynamic_factor", dynamic_factor),
+    ("deflection", deflection),
 )
 """Every check, in the order of the note; the code is the ``Check.code`` it returns."""
 

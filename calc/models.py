@@ -658,7 +658,11 @@ class TrainResonance(_Result):
     v_mass_bar: float = Field(description="alpha_bar f_1 lambda [m/s], mean occupancy.")
     suppressed: bool = Field(description="|cos(pi L/lambda)| < 0.2 (L/lambda near 1.5, 2.5 ...).")
     v_sweep: float | None = Field(
-        default=None, description="Nearest refined acceleration peak of the sweep [m/s]."
+        default=None,
+        description=(
+            "Nearest refined acceleration peak of the sweep [m/s] (moving masses when run, else"
+            " forces), within 10 % of the model's resonance speed."
+        ),
     )
 
 

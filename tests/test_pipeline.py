@@ -99,12 +99,16 @@ def test_primary_resonance_checked_when_harmonics_omit_it():
 def test_registry_order_and_codes():
     assert [code for code, _ in CHECKS] == [
         "resonance_in_range", "governing_resonance", "peak_daf", "deck_acceleration",
-        "wheel_contact", "applicability",
+        "wheel_contact", "applicability", "frequency_band", "dynamic_analysis_required",
+        "dynamic_factor", "deflection",
     ]
     speeds = [10.0, 15.0, 20.0, 22.0, 25.0, 30.0, 36.0]
     daf = [1.0, 1.2, 2.0, 3.0, 1.5, 1.1, 1.0]
     ctx = ctx_of(base(), sweep=sweep_of(speeds, daf))
-    assert [c.code for c in run_checks(ctx)] == [code for code, _ in CHECKS]
+    # dynamic_factor needs the dynamic check over trains (none in this context)
+    assert [c.code for c in run_checks(ctx)] == [
+        code for code, _ in CHECKS if code != "dynamic_factor"
+    ]
 
 
 def test_no_speed_range_no_checks():

@@ -1,0 +1,526 @@
+"""Stage of check_bridge(): the EN 1991-2 §6.4 dynamic check over a set of trains.
+
+trains x axle models x speeds -> per-train results and envelopes (:class:`calc.models.DynamicResult`).
+
+Units: SI inside (m, kg, s, N, m/s, m/s^2); km/h only in messages.
+
+What is run, per train of ``trains:`` (or the real train named by ``train:``) and per axle model of
+``analysis.models``:
+
+- speeds from ``line.min_speed`` to ``design_speed_factor`` x ``line.max_speed`` at
+  ``analysis.speed_step`` (default 1 km/h, EN 1991-2 §6.4.6.2 speaks of "sufficiently small
+  steps"), then every local maximum of the acceleration and of the deflection curve is refined by
+  halving the step around the best point until the step is at most REFINE_STEP (0.1 km/h);
+- the solver (:mod:`solver`) with the modes the acceleration rule asks for (max(30 Hz, 1.5 f_1),
+  at least 3: :func:`calc.en1991.modes_for_acceleration`); moving forces with the damping of
+  ``DampingInfo.zeta_force`` (Table 6.6 plus Eq. 6.13 for L < 30 m when damping is 'en1991-2'),
+  moving masses with ``zeta_mass`` (no Eq. 6.13 addition);
+- phi'dyn = max|y_dyn / y_stat| - 1 (EN 1991-2 6.4.6.5(3)) with y_dyn the solver's peak midspan
+  deflection and y_stat the static maximum midspan deflection of the same train
+  (:func:`calc.static.static_max_axles`). The solver gives no dynamic moment: the tool applies
+  the deflection's phi'dyn to the static moment (an assumption, stated in the note);
+- beside the sweep: the train signature's resonance wavelengths, their moving-force speeds f_1
+  lambda and mass-corrected speeds alpha_k f_1 lambda, and the DER / LIR estimates of the peak
+  acceleration (EN 1991-2 Annex E; :mod:`calc.signature`).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from calc import en1991, lm71
+from calc import signature as sg
+from calc import trains as lib
+from calc.case import Case, acceleration_limit
+from calc.closed_form import ClosedForm
+from calc.equations import ms_to_kmh
+from calc.inputs import InputError
+from calc.models import (
+    Advisory,
+    BridgeInput,
+    DesignEffect,
+    DynamicResult,
+    DynamicTrain,
+    Governing,
+    TrainResonance,
+    TrainRun,
+)
+from calc.static import static_max_axles
+
+__all__ = [
+    "HSLM_A_SET",
+    "MAX_REFINED_PEAKS",
+    "REFINE_STEP",
+    "DynamicStage",
+    "design_effects",
+    "dynamic_advisories",
+    "expand_trains",
+    "local_maxima",
+    "refine_peaks",
+    "run_dynamic",
+    "run_train",
+    "speed_grid",
+]
+
+REFINE_STEP = 0.1 / 3.6
+"""Finest speed step of the peak refinement [m/s] (0.1 km/h)."""
+MAX_REFINED_PEAKS = 8
+"""Local maxima refined per curve (the highest ones): the refinement costs 2 runs per peak and
+halving level; lower side peaks of a noisy acceleration curve cannot govern."""
+HSLM_A_SET = "HSLM-A"
+"""Name in ``trains:`` that expands to HSLM-A1 ... HSLM-A10."""
+SAME_PEAK = 0.1
+"""A sweep peak belongs to a signature resonance when |ln(v_sweep / v_mass)| is below this."""
+
+Progress = Callable[[float, str], None]
+
+
+def _key(name: str) -> str:
+    return re.sub(r"[\s_\-]", "", name).lower()
+
+
+def _resolve_spec(spec: Any, base_dir: Path | None) -> lib.Train:
+    """A ``train:``-form input as an axle list (calc.train_input when available)."""
+    try:
+        from calc.train_input import resolve_train
+    except ImportError:  # before the three forms of train: exist, only the paper's
+        return lib.uniform(spec.n_axles, spec.spacing, spec.axle_mass, name=spec.name)
+    return resolve_train(spec, base_dir)
+
+
+def _is_paper_form(spec: Any) -> bool:
+    return getattr(spec, "form", "paper") == "paper"
+
+
+def expand_trains(inp: BridgeInput, base_dir: str | Path | None = None) -> list[lib.Train]:
+    """The trains of the dynamic check, in input order.
+
+    ``trains:`` items: a library name (``HSLM-A`` expands to HSLM-A1 ... A10) or a train in any
+    form of ``train:``. Without ``trains:``, a ``train:`` that names a real train (not the paper's
+    equal masses) is the one train. Empty list: no dynamic check over trains. Raises InputError
+    naming the item (``trains[i]``) for an unknown name, bad train data or a duplicate name.
+    """
+    bd = None if base_dir is None else Path(base_dir)
+    out: list[lib.Train] = []
+    where: list[str] = []
+    if inp.trains is None:
+        if inp.train is not None and not _is_paper_form(inp.train):
+            try:
+                out.append(_resolve_spec(inp.train, bd))
+            except ValueError as exc:
+                raise InputError(f"train: {exc}") from None
+        return out
+    for i, item in enumerate(inp.trains):
+        try:
+            if isinstance(item, str):
+                if _key(item) == _key(HSLM_A_SET):
+                    new = [lib.hslm_a(k) for k in lib.HSLM_A]
+                else:
+                    new = [lib.get(item)]
+            else:
+                new = [_resolve_spec(item, bd)]
+        except ValueError as exc:
+            raise InputError(f"trains[{i}]: {exc}") from None
+        for t in new:
+            if t.name in [o.name for o in out]:
+                j = [o.name for o in out].index(t.name)
+                raise InputError(
+                    f"trains[{i}]: {t.name} is already in the list (from {where[j]}); name each"
+                    " train once"
+                )
+            out.append(t)
+            where.append(f"trains[{i}]")
+    return out
+
+
+def speed_grid(v_lo: float, v_hi: float, step: float) -> np.ndarray:
+    """v_lo, v_lo + step, ... and v_hi itself [m/s] (the last step may be shorter)."""
+    n = int(math.floor((v_hi - v_lo) / step + 1e-9))
+    g = v_lo + step * np.arange(n + 1)
+    if v_hi - g[-1] > 1e-9 * v_hi:
+        g = np.append(g, v_hi)
+    return g
+
+
+def local_maxima(values: np.ndarray, limit: int = MAX_REFINED_PEAKS) -> list[int]:
+    """Indices of interior local maxima (>= both neighbours, > one), the highest ``limit`` first."""
+    a = np.asarray(values, dtype=float)
+    if a.size < 3:
+        return []
+    mid = a[1:-1]
+    idx = np.flatnonzero((mid >= a[:-2]) & (mid >= a[2:]) & ((mid > a[:-2]) | (mid > a[2:]))) + 1
+    order = idx[np.argsort(-a[idx], kind="stable")]
+    return [int(i) for i in order[:limit]]
+
+
+@dataclass(frozen=True)
+class _Samples:
+    speeds: np.ndarray
+    acc: np.ndarray
+    w: np.ndarray
+    cmin: np.ndarray
+
+    def add(self, other: _Samples) -> _Samples:
+        v = np.concatenate([self.speeds, other.speeds])
+        order = np.argsort(v, kind="stable")
+        v = v[order]
+        keep = np.concatenate([[True], np.diff(v) > 1e-12 * v[1:]])
+        pick = order[keep]
+
+        def cat(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+            return np.concatenate([a, b])[pick]
+
+        return _Samples(
+            v[keep], cat(self.acc, other.acc), cat(self.w, other.w), cat(self.cmin, other.cmin)
+        )
+
+
+def refine_peaks(
+    evaluate: Callable[[np.ndarray], _Samples],
+    base: _Samples,
+    step: float,
+    v_lo: float,
+    v_hi: float,
+    finest: float = REFINE_STEP,
+) -> tuple[_Samples, list[float]]:
+    """Refine every local maximum of the acceleration and deflection curves of ``base``.
+
+    Around each peak the best point c is kept and c -/+ h evaluated, h = step/2, step/4, ...,
+    the last level being the first with h <= finest. One batched evaluation per level for all
+    peaks. Returns the merged samples and the refined speeds of the acceleration peaks [m/s].
+    """
+    centres: list[tuple[str, float]] = []
+    for curve in ("acc", "w"):
+        vals = getattr(base, curve)
+        centres += [(curve, float(base.speeds[i])) for i in local_maxima(vals)]
+    samples = base
+    h = 0.5 * step
+    while centres and step > finest:
+        new = sorted(
+            {min(v_hi, max(v_lo, c + s * h)) for _, c in centres for s in (-1.0, 1.0)}
+            - set(samples.speeds.tolist())
+        )
+        if new:
+            samples = samples.add(evaluate(np.array(new)))
+        lookup = {float(v): i for i, v in enumerate(samples.speeds)}
+        moved = []
+        for curve, c in centres:
+            cand = [x for x in (c - h, c, c + h) if v_lo <= x <= v_hi]
+            vals = getattr(samples, curve)
+            best = max(cand, key=lambda x: vals[_nearest(lookup, samples.speeds, x)])
+            moved.append((curve, float(samples.speeds[_nearest(lookup, samples.speeds, best)])))
+        centres = moved
+        if h <= finest:
+            break
+        h *= 0.5
+    acc_peaks = sorted({c for curve, c in centres if curve == "acc"})
+    return samples, acc_peaks
+
+
+def _nearest(lookup: dict[float, int], speeds: np.ndarray, x: float) -> int:
+    i = lookup.get(float(x))
+    return i if i is not None else int(np.argmin(np.abs(speeds - x)))
+
+
+def run_train(
+    case: Case,
+    train: lib.Train,
+    model: str,
+    grid: np.ndarray,
+    y_stat: float,
+    step: float,
+) -> tuple[TrainRun, _Samples]:
+    """One train under one axle model over ``grid`` [m/s], peaks refined; also the grid samples."""
+    import solver
+
+    b = case.input.bridge
+    zeta = case.damping.zeta_force if model == "force" else case.damping.zeta_mass
+    v_lo, v_hi = float(grid[0]), float(grid[-1])
+
+    def evaluate(speeds: np.ndarray) -> _Samples:
+        r = solver.sweep(
+            EI=b.EI,
+            rhoA=b.mass_per_length,
+            span=b.span,
+            speeds=speeds,
+            axle_positions=train.positions,
+            axle_masses=train.masses,
+            model=model,
+            n_modes=case.range_modes,
+            damping=zeta,
+            **case.solver_options(),
+        )
+        cmin = r.contact_min if model == "mass" else np.full(speeds.shape, np.nan)
+        return _Samples(np.asarray(speeds, float), r.acc_max, r.w_max, cmin)
+
+    base = evaluate(grid)
+    s, acc_peaks = refine_peaks(evaluate, base, step, v_lo, v_hi)
+    w_stat_axle = float(train.loads.max()) * b.span**3 / (48.0 * b.EI)
+    ia, iw = int(np.argmax(s.acc)), int(np.argmax(s.w))
+    cmin = [float(c) if math.isfinite(c) else math.nan for c in s.cmin]
+    run = TrainRun(
+        train=train.name,
+        model=model,  # type: ignore[arg-type]
+        damping=zeta,
+        speeds=s.speeds.tolist(),
+        acc_max=s.acc.tolist(),
+        w_max=s.w.tolist(),
+        phi_dyn=(s.w / y_stat - 1.0).tolist(),
+        contact_min=cmin,
+        acc_peak=float(s.acc[ia]),
+        acc_peak_speed=float(s.speeds[ia]),
+        w_peak=float(s.w[iw]),
+        w_peak_speed=float(s.speeds[iw]),
+        phi_dyn_max=en1991.phi_dyn_prime(float(s.w[iw]), y_stat),
+        daf_peak=float(s.w[iw]) / w_stat_axle,
+        acc_peak_speeds=acc_peaks,
+    )
+    return run, base
+
+
+def _resonances(
+    case: Case, cf: ClosedForm, train: lib.Train, alpha_k: float, alpha_bar: float,
+    v_lo: float, v_hi: float, runs: list[TrainRun],
+) -> list[TrainResonance]:
+    span = case.input.bridge.span
+    f1 = cf.f_1
+    try:
+        peaks = sg.resonance_wavelengths(train.positions, train.loads, v_lo / f1, v_hi / f1)
+    except ValueError:
+        peaks = ()
+    ref = next((r for r in runs if r.model == "mass"), runs[0] if runs else None)
+    out = []
+    for p in peaks:
+        v_force = f1 * p.wavelength
+        v_mass = alpha_k * v_force
+        v_sweep = None
+        if ref is not None and ref.acc_peak_speeds:
+            v_model = v_mass if ref.model == "mass" else v_force
+            near = min(ref.acc_peak_speeds, key=lambda v: abs(math.log(v / v_model)))
+            if abs(math.log(near / v_model)) < SAME_PEAK:
+                v_sweep = near
+        out.append(
+            TrainResonance(
+                wavelength=p.wavelength,
+                relative=p.relative,
+                v_force=v_force,
+                v_mass=v_mass,
+                v_mass_bar=alpha_bar * v_force,
+                suppressed=bool(sg.is_suppressed(span, p.wavelength)),
+                v_sweep=v_sweep,
+            )
+        )
+    return out
+
+
+def design_effects(
+    inp: BridgeInput, f_1: float, v_hi: float, trains_out: list[DynamicTrain]
+) -> tuple[float, float, str, float, list[DesignEffect]]:
+    """EN 1991-2 6.4.6.5(3) for deflection and moment: the train with the largest
+    (1 + phi'dyn + phi''/2) x static effect against Phi x alpha x LM71.
+
+    Returns (L_Phi [m], Phi [-], its name, phi'' [-], the two DesignEffects). phi'' (Annex C) is
+    taken at the design speed v_hi (its speed factor a = min(v/22, 1) is 1 above 22 m/s);
+    phi'dyn of a train is the larger of its models'.
+    """
+    b = inp.bridge
+    L_phi = b.determinant_length if b.determinant_length is not None else (
+        en1991.determinant_length(b.span)
+    )
+    phi = float(en1991.phi_dynamic(L_phi, b.track_maintenance))
+    phi_name = "Φ2" if b.track_maintenance == "careful" else "Φ3"
+    pdd = float(en1991.phi_dd(L_phi, f_1, v_hi))
+    lm = lm71.lm71_midspan_effects(b.span, b.EI, 1.0)
+    effects = []
+    for effect, unit, lm_static in (
+        ("deflection", "m", lm.deflection),
+        ("moment", "N m", lm.moment),
+    ):
+        best = None
+        for t in trains_out:
+            run = max(t.runs, key=lambda r: r.phi_dyn_max)
+            static = t.y_stat if effect == "deflection" else t.m_stat
+            dc = en1991.design_combination(
+                run.phi_dyn_max, pdd, static, phi, lm_static, b.classification_factor
+            )
+            if best is None or dc.train_value > best[0].train_value:
+                best = (dc, t, run, static)
+        assert best is not None
+        dc, t, run, static = best
+        effects.append(
+            DesignEffect(
+                effect=effect,  # type: ignore[arg-type]
+                unit=unit,
+                train=t.name,
+                model=run.model,
+                phi_dyn=run.phi_dyn_max,
+                train_static=static,
+                train_value=dc.train_value,
+                lm71_static=lm_static,
+                lm71_value=dc.lm71_value,
+                governs=dc.governs,  # type: ignore[arg-type]
+            )
+        )
+    return float(L_phi), phi, phi_name, pdd, effects
+
+
+def dynamic_advisories(case: Case, cf: ClosedForm, n_trains: int) -> list[Advisory]:
+    """Warnings of the EN 1991-2 stage: the train set Table 6.4 asks for when none is named, and
+    an f_1 so far outside the Fig. 6.10 band that a unit slip in EI or rho A is likely."""
+    inp = case.input
+    out = []
+    if inp.line.max_speed is not None and n_trains == 0:
+        need = en1991.required_train_set(inp.bridge.span)
+        what = "HSLM-A1 ... A10" if need == "HSLM-A" else "HSLM-B (n, d from Fig. 6.14)"
+        out.append(
+            Advisory(
+                code="train_set",
+                message=(
+                    f"no trains: are named; for a simply supported span of L ="
+                    f" {inp.bridge.span:g} m EN 1991-2 Table 6.4 asks for {need} ({what}) plus"
+                    " the real trains of the line: add trains: [HSLM-A] (or the set it asks for)"
+                    " for the EN 1991-2 dynamic check; only the paper's single train is checked"
+                ),
+            )
+        )
+    band = en1991.frequency_band(inp.bridge.span, cf.f_1)
+    if band.likely_unit_slip:
+        out.append(Advisory(code="frequency_unit_slip", message="CHECK THE UNITS: " + band.message))
+    return out
+
+
+@dataclass(frozen=True)
+class DynamicStage:
+    """What the stage returns: the result (None when no train is named) and its warnings."""
+
+    result: DynamicResult | None
+    advisories: tuple[Advisory, ...]
+
+
+def _base_dir(case: Case) -> Path | None:
+    return None if case.source.startswith("<") else Path(case.source).parent
+
+
+def run_dynamic(case: Case, cf: ClosedForm, progress: Progress | None = None) -> DynamicStage:
+    """The stage: expand the trains, run every train x model over the speed range, envelopes.
+
+    Raises InputError when trains are named without line.max_speed (no speed range to check).
+    """
+    trains_in = expand_trains(case.input, _base_dir(case))
+    adv = dynamic_advisories(case, cf, len(trains_in))
+    if not trains_in:
+        return DynamicStage(None, tuple(adv))
+    if case.speed_range is None:
+        raise InputError(
+            f"{case.source}: trains: the dynamic check needs line.max_speed (the checked speed"
+            " range runs from line.min_speed to design_speed_factor x line.max_speed)"
+        )
+    t0 = time.perf_counter()
+    inp = case.input
+    b, an = inp.bridge, inp.analysis
+    v_lo, v_hi = case.speed_range
+    grid = speed_grid(v_lo, v_hi, an.speed_step)
+    n_jobs = len(trains_in) * len(an.models)
+    out: list[DynamicTrain] = []
+    bases: list[tuple[TrainRun, Any]] = []
+    done = 0
+    for tr in trains_in:
+        st = static_max_axles(tr.positions, tr.loads, b.span)
+        y_stat = st.deflection_EI / b.EI
+        m_stat = lm71.static_midspan_effects(tr.positions, tr.loads, b.span, b.EI).moment
+        runs = []
+        for model in an.models:
+            if progress is not None:
+                progress(done / n_jobs, f"EN 1991-2 dynamic check: {tr.name}, moving {model}es")
+            run, base = run_train(case, tr, model, grid, y_stat, an.speed_step)
+            runs.append(run)
+            bases.append((run, base))
+            done += 1
+        mc = sg.mass_correction(tr.positions, tr.loads, b.span, b.mass_per_length)
+        zeta = case.damping.zeta_force
+        der = np.asarray(
+            sg.a_max_DER(tr.positions, tr.loads, b.span, b.mass_per_length, cf.f_1, zeta, grid)
+        )
+        lir = np.asarray(
+            sg.a_max_LIR(tr.positions, tr.loads, b.span, b.mass_per_length, cf.f_1, zeta, grid)
+        )
+        idd, il = int(np.argmax(der)), int(np.argmax(lir))
+        out.append(
+            DynamicTrain(
+                name=tr.name,
+                source=tr.source,
+                n_axles=tr.n_axles,
+                length=tr.length,
+                total_load=tr.total_load,
+                y_stat=y_stat,
+                m_stat=m_stat,
+                alpha_k=mc.alpha_k,
+                alpha_bar=mc.alpha_bar,
+                resonances=_resonances(case, cf, tr, mc.alpha_k, mc.alpha_bar, v_lo, v_hi, runs),
+                der_peak=float(der[idd]),
+                der_speed=float(grid[idd]),
+                lir_peak=float(lir[il]),
+                lir_speed=float(grid[il]),
+                runs=runs,
+            )
+        )
+    if progress is not None:
+        progress(1.0, "EN 1991-2 dynamic check: envelopes")
+    all_runs = [r for t in out for r in t.runs]
+    env_acc = np.max([base.acc for _, base in bases], axis=0)
+    env_w = np.max([base.w for _, base in bases], axis=0)
+
+    def gov(runs: list[TrainRun], value: str, speed: str) -> Governing:
+        r = max(runs, key=lambda x: getattr(x, value))
+        return Governing(
+            train=r.train, model=r.model, speed=getattr(r, speed), value=getattr(r, value)
+        )
+
+    a_lim, a_ref = acceleration_limit(inp)
+    L_phi, phi, phi_name, pdd, design = design_effects(inp, cf.f_1, v_hi, out)
+    result = DynamicResult(
+        models=list(an.models),
+        v_min=v_lo,
+        v_max=v_hi,
+        speed_step=an.speed_step,
+        refine_step=REFINE_STEP,
+        n_modes=case.range_modes,
+        modes_wanted=case.range_modes_wanted,
+        zeta_force=case.damping.zeta_force,
+        zeta_mass=case.damping.zeta_mass,
+        delta_zeta=case.damping.delta_zeta,
+        acc_limit=a_lim,
+        acc_limit_ref=a_ref,
+        trains=out,
+        envelope_speeds=grid.tolist(),
+        envelope_acc=env_acc.tolist(),
+        envelope_w=env_w.tolist(),
+        acceleration=gov(all_runs, "acc_peak", "acc_peak_speed"),
+        acceleration_by_model={
+            m: gov([r for r in all_runs if r.model == m], "acc_peak", "acc_peak_speed")
+            for m in an.models
+        },
+        deflection=gov(all_runs, "w_peak", "w_peak_speed"),
+        phi_dyn=gov(all_runs, "phi_dyn_max", "w_peak_speed"),
+        L_phi=L_phi,
+        phi=phi,
+        phi_name=phi_name,
+        phi_dd=pdd,
+        alpha=b.classification_factor,
+        design=design,
+        wall_time=time.perf_counter() - t0,
+    )
+    return DynamicStage(result, tuple(adv))
+
+
+def kmh(v: float) -> str:
+    """A speed [m/s] as text in km/h, one decimal."""
+    return f"{ms_to_kmh(v):.1f} km/h"

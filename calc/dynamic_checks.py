@@ -1,0 +1,220 @@
+"""The EN 1991-2 §6.4 checks of the registry :data:`calc.checks.CHECKS` (codes frequency_band,
+dynamic_analysis_required, dynamic_factor, deflection) and the envelope form of
+deck_acceleration over all trains.
+
+Units: SI (Hz, m, N m, m/s, m/s^2); km/h only in notes. Each check reads a
+:class:`calc.checks.CheckContext` and returns a ``Check`` or None when it does not apply. Like the
+other checks, none applies without ``line.max_speed`` (no checked speed range).
+
+Sources: EN 1991-2:2003 §6.4.4 (Fig. 6.9 decision chart, Fig. 6.10 frequency band), 6.4.5
+(Φ2, Φ3), 6.4.6.5(3) (φ'dyn against Φ x LM71), Annex C (φ''); EN 1990 A2.4.4.2 (deck
+acceleration, L/600). Wording of the standard unverified here; see :mod:`calc.en1991`.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from calc import en1991, lm71
+from calc.equations import ms_to_kmh
+from calc.models import Check
+
+if TYPE_CHECKING:
+    from calc.checks import CheckContext
+
+__all__ = [
+    "deck_acceleration_envelope",
+    "deflection",
+    "dynamic_analysis_required",
+    "dynamic_factor",
+    "frequency_band",
+]
+
+_MODEL_TEXT = {"force": "moving forces", "mass": "moving masses"}
+
+
+def _kmh(v: float) -> str:
+    return f"{ms_to_kmh(v):.1f} km/h"
+
+
+def frequency_band(ctx: CheckContext) -> Check | None:
+    """f_1 against the limits of EN 1991-2 Fig. 6.10; loud when so far outside that a unit slip
+    in EI or rho A is likely (informative: the band decides the route of Fig. 6.9)."""
+    if ctx.case.speed_range is None:
+        return None
+    L, f1 = ctx.case.input.bridge.span, ctx.closed_form.f_1
+    band = en1991.frequency_band(L, f1)
+    note = band.message
+    if band.likely_unit_slip:
+        note = (
+            f"CHECK THE UNITS OF EI AND mass_per_length: {note} A real span of {L:g} m is rarely"
+            " this far outside the band."
+        )
+    return Check(
+        code="frequency_band",
+        name="First frequency within Fig. 6.10",
+        value=f1,
+        limit=band.upper,
+        unit="Hz",
+        utilisation=None if band.upper is None else f1 / band.upper,
+        passed=band.status == en1991.BAND_INSIDE,
+        informative=True,
+        reference="EN 1991-2 §6.4.4, Fig. 6.10",
+        note=note
+        + (f" Lower limit {band.lower:.3g} Hz." if band.lower is not None else ""),
+    )
+
+
+def dynamic_analysis_required(ctx: CheckContext) -> Check | None:
+    """The path through the EN 1991-2 Fig. 6.9 chart for this input (informative)."""
+    inp = ctx.case.input
+    if ctx.case.speed_range is None or inp.line.max_speed is None:
+        return None
+    path = en1991.dynamic_analysis_decision(
+        inp.line.max_speed, inp.bridge.span, ctx.closed_form.f_1
+    )
+    steps = "; ".join(f"{s.question} {s.answer}" for s in path.steps)
+    if path.required and ctx.dynamic is not None:
+        done = f" It is made below: {len(ctx.dynamic.trains)} train(s), {', '.join(ctx.dynamic.models)}."
+    elif path.required:
+        done = (
+            " No trains: are named, so the EN 1991-2 dynamic analysis over HSLM / real trains is"
+            " not made here (only the paper's single train)."
+        )
+    else:
+        done = ""
+    return Check(
+        code="dynamic_analysis_required",
+        name="Dynamic analysis required (Fig. 6.9)",
+        value=None,
+        limit=None,
+        unit="-",
+        utilisation=None,
+        passed=path.required is False,
+        informative=True,
+        reference="EN 1991-2 §6.4.4, Fig. 6.9 (wording unverified)",
+        note=f"{path.outcome}. Path: {steps}.{done}",
+    )
+
+
+def dynamic_factor(ctx: CheckContext) -> Check | None:
+    """(1 + φ'dyn + φ''/2) x the trains' static effect against Φ x α x LM71 (EN 1991-2
+    6.4.6.5(3)), midspan moment and deflection; informative: reports which governs the design."""
+    dyn = ctx.dynamic
+    if dyn is None:
+        return None
+    by = {d.effect: d for d in dyn.design}
+    m, w = by["moment"], by["deflection"]
+    parts = []
+    for d, unit, scale in ((m, "kN m", 1e-3), (w, "mm", 1e3)):
+        parts.append(
+            f"{d.effect}: (1 + φ'dyn + φ''/2) x {d.train} static = (1 + {d.phi_dyn:.3f} +"
+            f" {dyn.phi_dd:.4f}/2) x {d.train_static * scale:.4g} = {d.train_value * scale:.4g}"
+            f" {unit} ({_MODEL_TEXT[d.model]}) against {dyn.phi_name} x α x LM71 ="
+            f" {dyn.phi:.3f} x {dyn.alpha:g} x {d.lm71_static * scale:.4g} ="
+            f" {d.lm71_value * scale:.4g} {unit}: {d.governs} governs"
+        )
+    note = (
+        "; ".join(parts)
+        + f". L_Φ = {dyn.L_phi:g} m. φ'dyn is from the midspan deflection; applying it to the"
+        " moment is this tool's assumption (EN 1991-2 6.4.6.5 allows the deflection's enhancement"
+        " for the moment only as an approximation)."
+    )
+    return Check(
+        code="dynamic_factor",
+        name="Dynamic factor: trains against Φ x LM71",
+        value=m.train_value,
+        limit=m.lm71_value,
+        unit="N m",
+        utilisation=m.train_value / m.lm71_value,
+        passed=m.governs == "LM71" and w.governs == "LM71",
+        informative=True,
+        reference="EN 1991-2 6.4.6.5(3), 6.4.5.2, Annex C",
+        note=note,
+        train=m.train,
+        model=m.model,
+        speed=dyn.phi_dyn.speed if dyn.phi_dyn.train == m.train else None,
+    )
+
+
+def deflection(ctx: CheckContext) -> Check | None:
+    """Midspan deflection under LM71 x Φ x α against L/600 (EN 1990 A2.4.4.2)."""
+    if ctx.case.speed_range is None:
+        return None
+    b = ctx.case.input.bridge
+    L_phi = b.determinant_length if b.determinant_length is not None else b.span
+    phi = float(en1991.phi_dynamic(L_phi, b.track_maintenance))
+    name = "Φ2" if b.track_maintenance == "careful" else "Φ3"
+    w71 = lm71.lm71_midspan_effects(b.span, b.EI, b.classification_factor).deflection
+    value = phi * w71
+    lim = en1991.deflection_limit(b.span)
+    note = (
+        f"{name}(L_Φ = {L_phi:g} m) = {phi:.3f} x LM71 x α ({b.classification_factor:g})"
+        f" = {phi:.3f} x {w71 * 1e3:.3f} mm = {value * 1e3:.3f} mm against L/600 ="
+        f" {lim * 1e3:.2f} mm"
+    )
+    if ctx.dynamic is not None:
+        g = ctx.dynamic.deflection
+        note += (
+            f"; largest dynamic deflection of the trains {g.value * 1e3:.3f} mm ({g.train},"
+            f" {_MODEL_TEXT[g.model]}, {_kmh(g.speed)}), for information"
+        )
+    return Check(
+        code="deflection",
+        name="Deflection under LM71 x Φ",
+        value=value,
+        limit=lim,
+        unit="m",
+        utilisation=value / lim,
+        passed=value <= lim,
+        reference="EN 1990 A2.4.4.2 (L/600, wording unverified); EN 1991-2 §6.3.2, 6.4.5.2",
+        note=note,
+    )
+
+
+def deck_acceleration_envelope(ctx: CheckContext, paper: Check | None) -> Check:
+    """deck_acceleration over every train and model of the dynamic check (and the paper's train
+    of the range sweep when that ran, the ``paper`` check): the largest peak governs; the note
+    names the governing train, model and speed and the other model's largest peak."""
+    dyn = ctx.dynamic
+    assert dyn is not None
+    g = dyn.acceleration
+    lim, ref = dyn.acc_limit, dyn.acc_limit_ref
+    others = [
+        f"{_MODEL_TEXT[m]}: {o.value:.3f} m/s^2 ({o.train}, {_kmh(o.speed)})"
+        for m, o in dyn.acceleration_by_model.items()
+    ]
+    value, train, model, speed = g.value, g.train, g.model, g.speed
+    paper_text = ""
+    if paper is not None and paper.value is not None:
+        paper_text = f"; the paper's train (range sweep, moving masses): {paper.value:.3f} m/s^2"
+        if paper.value > value:
+            value, train, model = paper.value, ctx.case.input.train.name or "train", "mass"
+            speed = None
+    wanted = dyn.modes_wanted
+    modes = f"{dyn.n_modes} modes" + (
+        f" (the 30 Hz rule asks for {wanted}: capped)" if wanted > dyn.n_modes else ""
+    )
+    more = "moving forces" if model == "force" else "moving masses"
+    note = (
+        f"envelope over {len(dyn.trains)} train(s) and {len(dyn.models)} model(s): max"
+        f" {value:.3f} m/s^2 from {train}, {more} (the more unfavourable model)"
+        + (f", at {_kmh(speed)}" if speed is not None else "")
+        + "; by model: " + "; ".join(others) + paper_text
+        + f"; {modes}, speeds every {ms_to_kmh(dyn.speed_step):g} km/h, peaks refined to"
+        f" {ms_to_kmh(dyn.refine_step):g} km/h"
+    )
+    return Check(
+        code="deck_acceleration",
+        name="Peak deck acceleration",
+        value=value,
+        limit=lim,
+        unit="m/s^2",
+        utilisation=value / lim,
+        passed=value <= lim,
+        reference=ref,
+        note=note,
+        train=train,
+        model=model,  # type: ignore[arg-type]
+        speed=speed,
+    )
