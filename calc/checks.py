@@ -28,7 +28,6 @@ from calc.case import (
     speed_range,
 )
 from calc.closed_form import ClosedForm
-from calc.equations import G, ms_to_kmh
 from calc.dynamic_checks import (
     deck_acceleration_envelope,
     deflection,
@@ -36,6 +35,7 @@ from calc.dynamic_checks import (
     dynamic_factor,
     frequency_band,
 )
+from calc.equations import G, ms_to_kmh
 from calc.models import Advisory, Check, Confirmation, DynamicResult, RangeSweep
 from calc.range_sweep import PEAK_PROMINENCE, nearest_harmonic
 
@@ -188,8 +188,9 @@ def governing_resonance(ctx: CheckContext) -> Check | None:
                 + ("lies outside the checked range" if g not in inside else "peaks lower")
             )
     if cf.primary.cancelled:
+        lm = "l_m" if s.uniform else "lambda_1"
         parts.append(
-            f"the primary resonance is cancelled (l/l_m = {s.span / s.spacing:.3g});"
+            f"the primary resonance is cancelled (l/{lm} = {s.span / s.spacing:.3g});"
             f" harmonic j = {g} governs instead"
         )
     parts.append(
@@ -282,7 +283,7 @@ def wheel_contact(ctx: CheckContext) -> Check | None:
     sw = ctx.sweep
     if sw is None:
         return None
-    weight = ctx.case.solver.axle_mass * G
+    weight = ctx.case.solver.axle_mass * G  # the heaviest axle of an axle list
     cmin = sw.contact_min
     i = min(range(len(cmin)), key=lambda k: cmin[k])
     p_min = cmin[i]
@@ -296,7 +297,8 @@ def wheel_contact(ctx: CheckContext) -> Check | None:
         )
     else:
         note = (
-            f"minimum contact force {p_min / 1e3:.2f} kN = {p_min / weight:.3f} M g at"
+            f"minimum contact force {p_min / 1e3:.2f} kN = {p_min / weight:.3f}"
+            f" {'M g' if ctx.case.solver.uniform else 'M_max g'} at"
             f" {_kmh(sw.speeds[i])}; permanent contact holds"
         )
     return Check(
