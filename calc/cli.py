@@ -115,6 +115,14 @@ def _main_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--html", metavar="HTML", help="also write the note as standalone HTML")
     p.add_argument(
+        "--csv",
+        metavar="CSV",
+        help=(
+            "also write the EN 1991-2 dynamic check as CSV: one row per train x model x speed"
+            " (needs trains: in the input)"
+        ),
+    )
+    p.add_argument(
         "--no-confirm", action="store_true", help="skip the numerical sweep (closed form only)"
     )
     p.add_argument(
@@ -200,6 +208,35 @@ def _progress_printer(mode: str):  # type: ignore[no-untyped-def]
     return lines
 
 
+def _phi_dyn_text(res: Any, daf: float) -> str:
+    """", phi'dyn = ..." of the paper's train: W_stat is one axle's, y_stat the train's static
+    maximum (k_best_by_count, in W_stat), so phi'dyn = DAF / (y_stat / W_stat) - 1."""
+    y_stat = max(res.k_best_by_count.values(), default=0.0)
+    return f", phi'dyn = {daf / y_stat - 1.0:.3f}" if y_stat > 0 else ""
+
+
+def _dynamic_lines(res: Any) -> list[str]:
+    """The per-train table of the EN 1991-2 dynamic check (empty when it did not run)."""
+    d = res.dynamic
+    if d is None:
+        return []
+    out = [
+        f"  EN 1991-2 dynamic check: {len(d.trains)} train(s) x {', '.join(d.models)},"
+        f" {d.v_min * 3.6:.0f}-{d.v_max * 3.6:.0f} km/h every {d.speed_step * 3.6:g} km/h,"
+        f" {d.n_modes} modes, zeta force {d.zeta_force:g} / mass {d.zeta_mass:g}",
+        "  train       model  a_max [m/s^2]  at [km/h]  w_max [mm]  W/W_stat (paper's DAF)"
+        "  phi'dyn  DER / LIR [m/s^2]",
+    ]
+    for t in d.trains:
+        for r in t.runs:
+            out.append(
+                f"  {t.name:<11} {r.model:<5}  {r.acc_peak:13.3f}  {r.acc_peak_speed * 3.6:9.1f}"
+                f"  {r.w_peak * 1e3:10.3f}  {r.daf_peak:22.3f}  {r.phi_dyn_max:7.3f}"
+                f"  {t.der_peak:.3f} / {t.lir_peak:.3f}"
+            )
+    return out
+
+
 def summary(res) -> str:  # type: ignore[no-untyped-def]
     """A readable plain-text summary of a CheckResult."""
     b, tr = res.input.bridge, res.input.train
@@ -211,7 +248,9 @@ def summary(res) -> str:  # type: ignore[no-untyped-def]
         f"bridge-check {res.version} - {title}",
         f"  span l = {b.span:g} m, EI = {b.EI:.4g} N m^2, rhoA = {b.mass_per_length:.4g} kg/m,"
         f" zeta = {zeta}",
-        f"  train: N = {tr.n_axles} masses of M = {tr.axle_mass:.4g} kg at l_m = {tr.spacing:g} m",
+        f"  train: N = {tr.n_axles} masses of M = {tr.axle_mass:.4g} kg at l_m = {tr.spacing:g} m"
+        if tr.n_axles is not None and tr.axle_mass is not None and tr.spacing is not None
+        else f"  train: {one_line(res.train.name if res.train is not None else tr.name or '-')}",
         f"  f_1 = {res.f_1:.4f} Hz (omega_1 = {res.omega_1:.4f} rad/s)",
         f"  beta = {res.beta:.4f}, k = {res.k}, alpha (Eq. 25) = {res.alpha:.4f},"
         f" alpha-bar = {res.alpha_mean:.4f}",
@@ -228,7 +267,8 @@ def summary(res) -> str:  # type: ignore[no-untyped-def]
     if c is not None:
         lines.append(
             f"  sweep: v_true = {c.v_true:.3f} m/s ({c.v_true_kmh:.1f} km/h), alpha_true ="
-            f" {c.alpha_true:.4f}, DAF = {c.daf_true:.3f}; Eq. 26 error {c.err_eq26_pct:+.2f} %,"
+            f" {c.alpha_true:.4f}, W/W_stat (paper's DAF) = {c.daf_true:.3f}"
+            f"{_phi_dyn_text(res, c.daf_true)}; Eq. 26 error {c.err_eq26_pct:+.2f} %,"
             f" alpha-bar error {c.err_mean_pct:+.2f} %"
         )
         cv = c.convergence
@@ -240,6 +280,7 @@ def summary(res) -> str:  # type: ignore[no-untyped-def]
         )
     else:
         lines.append("  sweep: not run (closed form only)")
+    lines += _dynamic_lines(res)
     for ch in res.checks:
         lines.append(f"  check {ch.status:<4} {ch.name}: {ch.note}")
     if res.passed is not None:
@@ -354,7 +395,40 @@ def _note_targets(args: argparse.Namespace, src: Path | None) -> list[tuple[str,
         targets.append((path, fmt))
     if [f for _, f in targets].count("html") > 1:
         raise OutputPathError("-o names an HTML note and --html another one: give one of them")
+    csv_path = getattr(args, "csv", None)
+    if csv_path is not None:
+        if not csv_path.strip():
+            raise OutputPathError("--csv: empty path")
+        check_output_path(csv_path)
+        if src is not None and same_file(csv_path, src):
+            raise OutputPathError(f"--csv {shown(csv_path)}: is the input file; not overwritten")
+        for other, _ in targets:
+            if same_file(csv_path, other):
+                raise OutputPathError(f"--csv and the note both name {shown(csv_path)}")
     return targets
+
+
+def rows_csv(res: Any) -> str:
+    """CheckResult.rows() as CSV text: header ROW_COLUMNS (units in brackets), floats in full
+    precision, an empty cell where a value does not exist (contact force of moving forces)."""
+    import csv
+    import io
+    import math
+
+    from calc.models import ROW_COLUMNS
+
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(ROW_COLUMNS)
+    for row in res.rows():
+        w.writerow(
+            [
+                "" if isinstance(v, float) and not math.isfinite(v) else
+                (repr(v) if isinstance(v, float) else v)
+                for v in (row[c] for c in ROW_COLUMNS)
+            ]
+        )
+    return buf.getvalue()
 
 
 def _print_result(res: Any, as_json: bool) -> bool:
@@ -409,6 +483,19 @@ def _run_check(argv: list[str]) -> int:
         _print_result(res, args.json)
     except OSError as exc:  # e.g. a full disk behind a redirected stdout
         return _fail(f"cannot write to stdout: {exc.strerror or exc}", EXIT_NOTE_FAILED)
+    if args.csv is not None:
+        if res.dynamic is None:
+            return _fail(
+                f"--csv {shown(args.csv)}: no EN 1991-2 dynamic check over trains was run (name"
+                " trains: in the input, e.g. trains: [HSLM-A]); nothing written"
+            )
+        try:
+            atomic_write(args.csv, rows_csv(res))
+        except OSError as exc:
+            where = f"{exc.filename}: " if getattr(exc, "filename", None) else ""
+            return _fail(f"cannot write --csv: {where}{exc.strerror or exc}", EXIT_NOTE_FAILED)
+        if not args.quiet:
+            _say(f"wrote {args.csv}")
     if targets:
         try:
             from calc.report import NoteError, write_note
