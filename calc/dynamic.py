@@ -47,6 +47,7 @@ from calc.models import (
     Advisory,
     BridgeInput,
     DesignEffect,
+    DynamicHistory,
     DynamicResult,
     DynamicTrain,
     Governing,
@@ -63,6 +64,7 @@ __all__ = [
     "design_effects",
     "dynamic_advisories",
     "expand_trains",
+    "governing_history",
     "local_maxima",
     "refine_peaks",
     "run_dynamic",
@@ -286,6 +288,46 @@ def run_train(
     return run, base
 
 
+HISTORY_POINTS = 2500
+"""Largest number of samples of the stored time history (every n-th node kept)."""
+
+
+def governing_history(case: Case, train: lib.Train, model: str, speed: float) -> DynamicHistory:
+    """One passage of ``train`` at ``speed`` [m/s] with the stage's modes and damping, the
+    midspan deflection and acceleration thinned to at most HISTORY_POINTS samples."""
+    import solver
+
+    b = case.input.bridge
+    zeta = case.damping.zeta_force if model == "force" else case.damping.zeta_mass
+    r = solver.simulate(
+        EI=b.EI,
+        rhoA=b.mass_per_length,
+        span=b.span,
+        speed=speed,
+        axle_positions=train.positions,
+        axle_masses=train.masses,
+        model=model,
+        n_modes=case.range_modes,
+        damping=zeta,
+        keep_axle_histories=False,
+    )
+    k = max(1, math.ceil(r.t.size / HISTORY_POINTS))
+    keep = np.arange(0, r.t.size, k)
+    if keep[-1] != r.t.size - 1:
+        keep = np.append(keep, r.t.size - 1)
+    # keep the node of the largest |acceleration| so the plot shows the peak
+    keep = np.unique(np.append(keep, int(np.argmax(np.abs(r.acc_mid)))))
+    return DynamicHistory(
+        train=train.name,
+        model=model,  # type: ignore[arg-type]
+        speed=speed,
+        t=r.t[keep].tolist(),
+        w_mid=r.w_mid[keep].tolist(),
+        acc_mid=r.acc_mid[keep].tolist(),
+        t_forced_end=float(r.t_forced_end),
+    )
+
+
 def _resonances(
     case: Case, cf: ClosedForm, train: lib.Train, alpha_k: float, alpha_bar: float,
     v_lo: float, v_hi: float, runs: list[TrainRun],
@@ -484,6 +526,9 @@ def run_dynamic(case: Case, cf: ClosedForm, progress: Progress | None = None) ->
             train=r.train, model=r.model, speed=getattr(r, speed), value=getattr(r, value)
         )
 
+    acc_gov = gov(all_runs, "acc_peak", "acc_peak_speed")
+    tr_gov = next(t for t in trains_in if t.name == acc_gov.train)
+    history = governing_history(case, tr_gov, acc_gov.model, acc_gov.speed)
     a_lim, a_ref = acceleration_limit(inp)
     L_phi, phi, phi_name, pdd, design = design_effects(inp, cf.f_1, v_hi, out)
     result = DynamicResult(
@@ -503,7 +548,7 @@ def run_dynamic(case: Case, cf: ClosedForm, progress: Progress | None = None) ->
         envelope_speeds=grid.tolist(),
         envelope_acc=env_acc.tolist(),
         envelope_w=env_w.tolist(),
-        acceleration=gov(all_runs, "acc_peak", "acc_peak_speed"),
+        acceleration=acc_gov,
         acceleration_by_model={
             m: gov([r for r in all_runs if r.model == m], "acc_peak", "acc_peak_speed")
             for m in an.models
@@ -516,6 +561,7 @@ def run_dynamic(case: Case, cf: ClosedForm, progress: Progress | None = None) ->
         phi_dd=pdd,
         alpha=b.classification_factor,
         design=design,
+        history=history,
         wall_time=time.perf_counter() - t0,
     )
     return DynamicStage(result, tuple(adv))

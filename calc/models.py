@@ -912,6 +912,18 @@ class DesignEffect(_Result):
     governs: Literal["train", "LM71"]
 
 
+class DynamicHistory(_Result):
+    """Midspan time history of the governing train at its governing speed (for the note)."""
+
+    train: str
+    model: Literal["force", "mass"]
+    speed: float = Field(description="[m/s]")
+    t: list[float] = Field(description="Time [s], the first axle entering at 0.")
+    w_mid: list[float] = Field(description="Midspan deflection [m], positive down.")
+    acc_mid: list[float] = Field(description="Midspan acceleration [m/s^2].")
+    t_forced_end: float = Field(description="Last axle leaves the span [s].")
+
+
 class DynamicResult(_Result):
     """The EN 1991-2 §6.4 dynamic check of the span over a set of trains and axle models."""
 
@@ -941,6 +953,9 @@ class DynamicResult(_Result):
     phi_dd: float = Field(description="phi'' of Annex C at the design speed [-].")
     alpha: float = Field(description="Classification factor [-].")
     design: list[DesignEffect]
+    history: DynamicHistory | None = Field(
+        default=None, description="Time history at the governing acceleration."
+    )
     wall_time: float = Field(description="Wall time of the runs [s].")
 
 
@@ -1049,6 +1064,7 @@ __all__ = [
     "Convergence",
     "DampingInfo",
     "DesignEffect",
+    "DynamicHistory",
     "DynamicResult",
     "DynamicTrain",
     "Governing",

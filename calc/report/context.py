@@ -18,6 +18,7 @@ from calc.formulas import equation_parts
 from calc.models import CheckResult, WorkingStep
 from calc.report import formatting as fm
 from calc.report import plots
+from calc.report.context_dynamic import dynamic_context
 from calc.report.errors import FormulaError
 from calc.report.maths import Typeset, svg_data_uri, typeset
 
@@ -559,6 +560,7 @@ def build_context(res: CheckResult) -> dict[str, Any]:
         "confirmation": conf,
         "checks": _checks(res),
         "range_sweep": _range_sweep(res),
+        "dynamic": dynamic_context(res),
         "damping": _damping(res),
         "speed_range": None
         if res.speed_range is None
