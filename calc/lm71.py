@@ -20,7 +20,8 @@ kinks only where an axle crosses midspan, so its maximum has an axle at midspan 
 position is evaluated). Everything else (LM71 moment: piecewise quadratic; deflection of point
 loads: piecewise cubic; LM71 deflection: piecewise quartic) is maximised piece by piece between
 the positions where a load or a load edge crosses a support or midspan: on each piece the effect
-is a polynomial, reconstructed exactly from samples, whose stationary points are solved.
+is a polynomial, reconstructed exactly from samples, whose stationary points are solved. The
+deflection of point loads uses :func:`calc.static.static_max_axles`, the same exact search.
 
 Load Model 71: EN 1991-2:2003 §6.3.2 and Fig. 6.1 -- four 250 kN axles at 1.6 m, 80 kN/m on
 both sides without length limit, all multiplied by the classification factor alpha (6.3.2(3)).
@@ -172,15 +173,19 @@ def static_midspan_effects(positions, loads, span: float, EI: float) -> MidspanE
     def moment(s: np.ndarray) -> np.ndarray:
         return _eta_M(s[:, None] - p[None, :], span) @ P
 
-    def deflection(s: np.ndarray) -> np.ndarray:
-        return _eta_w(s[:, None] - p[None, :], span, EI) @ P
-
     s_m = 0.5 * span + p  # each axle in turn at midspan
     m_all = moment(s_m)
     i = int(np.argmax(m_all))
-    breaks = (p[:, None] + np.array([0.0, 0.5 * span, span])[None, :]).ravel()
-    w_max, s_w = _maximise(deflection, breaks, 3)
-    return MidspanEffects(float(m_all[i]), float(s_m[i]), w_max, s_w)
+    # The deflection search is calc.static.static_max_axles (one exact piecewise-cubic search
+    # serves both): it takes the axles sorted from the leading one, and its lead position s'
+    # (leading axle at s' from the left support) is s - p_min here.
+    from calc.static import static_max_axles
+
+    order = np.argsort(p, kind="stable")
+    st = static_max_axles(p[order], P[order], span)
+    w_max = st.deflection_EI / EI
+    s_w = st.lead_position + float(p[order][0])
+    return MidspanEffects(float(m_all[i]), float(s_m[i]), float(w_max), float(s_w))
 
 
 def _lm71_effect(shift: np.ndarray, span: float, eta, int_eta) -> np.ndarray:
