@@ -486,7 +486,13 @@ def run_dynamic(case: Case, cf: ClosedForm, progress: Progress | None = None) ->
             runs.append(run)
             bases.append((run, base))
             done += 1
-        mc = sg.mass_correction(tr.positions, tr.loads, b.span, b.mass_per_length)
+        a_k = sg.alpha_k(st.mass_on_span, b.mass_per_length, b.span)
+        # mean occupancy needs a train length: for a single axle alpha_bar is taken as alpha_k
+        a_bar = (
+            sg.mass_correction(tr.positions, tr.loads, b.span, b.mass_per_length).alpha_bar
+            if tr.n_axles > 1
+            else a_k
+        )
         zeta = case.damping.zeta_force
         der = np.asarray(
             sg.a_max_DER(tr.positions, tr.loads, b.span, b.mass_per_length, cf.f_1, zeta, grid)
@@ -504,9 +510,9 @@ def run_dynamic(case: Case, cf: ClosedForm, progress: Progress | None = None) ->
                 total_load=tr.total_load,
                 y_stat=y_stat,
                 m_stat=m_stat,
-                alpha_k=mc.alpha_k,
-                alpha_bar=mc.alpha_bar,
-                resonances=_resonances(case, cf, tr, mc.alpha_k, mc.alpha_bar, v_lo, v_hi, runs),
+                alpha_k=a_k,
+                alpha_bar=a_bar,
+                resonances=_resonances(case, cf, tr, a_k, a_bar, v_lo, v_hi, runs),
                 der_peak=float(der[idd]),
                 der_speed=float(grid[idd]),
                 lir_peak=float(lir[il]),
