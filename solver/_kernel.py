@@ -1,4 +1,8 @@
-"""Numba kernels: fixed-step RK4 over event pieces (private; see solver.core for the contract).
+"""Numba kernels over event pieces (private; see solver.core for the contract).
+
+run: fixed-step RK4, one speed (masses, oscillators; forces for the benchmark's old path).
+run_force: moving forces, exact per-mode one-step maps.  run_mass_batch: moving masses, several
+speeds in lock-step in distance, modal-matrix form (Eq. 9-17) shared per stage position.
 
 Sign convention inside the kernels is the public one: modal coordinates q_i are such that
 W(x, t) = sum_i q_i(t) w_i(x) is the deflection positive DOWNWARD.  The paper (Eq. 1-22) uses
@@ -13,8 +17,10 @@ equivalent "contact force" form, which is algebraically identical (Woodbury iden
     P_k = M (g - eta * Wdd_k),            Wdd_k = w(X_k).q'' + 2 v w'(X_k).q' + v^2 w''(X_k).q
 
 (Eq. 1 and Eq. 8 with constant v).  Eliminating q'' gives an m x m SPD system for the contact forces
-of the m masses on the span:  (I + eta M G) P = M (g - eta (r + Phi^T b0)),  G_kl = w(X_k).w(X_l),
-r_k = 2 v w'(X_k).q' + v^2 w''(X_k).q.  With eta = 0 (moving force) G drops out and P_k = M g.
+of the m masses on the span:  (diag(1/M_k) + G) P = g - (r + Phi^T b0),  G_kl = w(X_k).w(X_l),
+r_k = 2 v w'(X_k).q' + v^2 w''(X_k).q; with more axles than modes (m > n) the n x n modal
+system (I + Phi^T M Phi) q'' = b0 + Phi^T M (g - r) is solved instead.  With eta = 0 (moving
+force) G drops out and P_k = M_k g.
 
 Model codes: 0 = moving force (eta = 0), 1 = moving mass (eta = 1), 2 = moving oscillator.
 """
@@ -88,11 +94,41 @@ def pieces(x, span, speed, h_target, tail_time):
     return t_a, t_b, ns, klo, khi, n_forced
 
 
-@njit(cache=True, nogil=True, inline='always', error_model='numpy', boundscheck=False,
-      fastmath=True)
-def _rhs(model, eta, sb, cb, cl, sl, klo, khi, n, q, qd, z, zd, qdd, zdd, P,
-         amp, kk, omega2, damp, mass, g, speed, ks, cs,
-         phi, G, rr, Gn, refactor):
+@njit(
+    cache=True, nogil=True, inline="always", error_model="numpy", boundscheck=False, fastmath=True
+)
+def _rhs(
+    model,
+    eta,
+    sb,
+    cb,
+    cl,
+    sl,
+    klo,
+    khi,
+    n,
+    q,
+    qd,
+    z,
+    zd,
+    qdd,
+    zdd,
+    P,
+    amp,
+    kk,
+    omega2,
+    damp,
+    mass,
+    g,
+    speed,
+    ks,
+    cs,
+    phi,
+    G,
+    rr,
+    Gn,
+    refactor,
+):
     """Evaluate q'' (into qdd) and body accelerations (zdd), contact forces into P[k].
 
     (sb, cb) = sin/cos(pi X_klo / l) of the first axle on the span; the others follow by the
@@ -185,8 +221,7 @@ def _rhs(model, eta, sb, cb, cl, sl, klo, khi, n, q, qd, z, zd, qdd, zdd, P,
             qdd[i] += phi[a, i] * pk
 
 
-@njit(cache=True, nogil=True, inline='always', error_model='numpy', boundscheck=False,
-      fastmath=True)
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
 def _chol(G, m):
     """Cholesky factor (lower, in place) of the SPD m x m leading block of G."""
     for a in range(m):
@@ -202,8 +237,7 @@ def _chol(G, m):
             G[b, a] = s2 / d
 
 
-@njit(cache=True, nogil=True, inline='always', error_model='numpy', boundscheck=False,
-      fastmath=True)
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
 def _chol_solve(G, m, rr):
     """Solve (L L^T) y = rr in place, L the lower factor left in G by _chol."""
     for a in range(m):
@@ -218,7 +252,7 @@ def _chol_solve(G, m, rr):
         rr[a] = sacc / G[a, a]
 
 
-@njit(cache=True, nogil=True, error_model='numpy', boundscheck=False)
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
 def _hermite_max(w0, d0, w1, d1, h):
     """Max of the cubic Hermite interpolant on one step (values w, time derivatives d)."""
     # p(s) = w0 h00 + h d0 h10 + w1 h01 + h d1 h11, s in [0, 1]
@@ -244,14 +278,18 @@ def _hermite_max(w0, d0, w1, d1, h):
         if 0.0 < s < 1.0:
             s2 = s * s
             s3 = s2 * s
-            val = (w0 * (2 * s3 - 3 * s2 + 1) + m0 * (s3 - 2 * s2 + s)
-                   + w1 * (-2 * s3 + 3 * s2) + m1 * (s3 - s2))
+            val = (
+                w0 * (2 * s3 - 3 * s2 + 1)
+                + m0 * (s3 - 2 * s2 + s)
+                + w1 * (-2 * s3 + 3 * s2)
+                + m1 * (s3 - s2)
+            )
             if val > best:
                 best = val
     return best
 
 
-@njit(cache=True, nogil=True, error_model='numpy', boundscheck=False)
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
 def _quartic_peak(f):
     """|extremum| of the quartic through 5 equispaced samples f[0..4] near the middle one.
 
@@ -284,9 +322,30 @@ def _quartic_peak(f):
     return max(val, f0)
 
 
-@njit(cache=True, nogil=True, error_model='numpy', boundscheck=False, fastmath=True)
-def run(model, n, x, span, rhoA, omega, zeta, mass, g, speed, ks, cs,
-        h_target, tail_time, store, keep_axles, t_out, w_out, a_out, p_out, z_out):
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
+def run(
+    model,
+    n,
+    x,
+    span,
+    rhoA,
+    omega,
+    zeta,
+    mass,
+    g,
+    speed,
+    ks,
+    cs,
+    h_target,
+    tail_time,
+    store,
+    keep_axles,
+    t_out,
+    w_out,
+    a_out,
+    p_out,
+    z_out,
+):
     """Integrate one passage.  Returns (w_max, acc_max, contact_min, w_max_nodes).
 
     w_max is the maximum midspan deflection over the forced phase (Hermite-refined between
@@ -365,9 +424,38 @@ def run(model, n, x, span, rhoA, omega, zeta, mass, g, speed, ks, cs,
             th = kk[0] * (speed * t - (x[klo] if klo < N else 0.0))
             sb = math.sin(th)
             cb = math.cos(th)
-            _rhs(model, eta, sb, cb, cl, sl, klo, khi, n, q, qd, z, zd, qdd, zdd, P, amp, kk,
-                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr, Gn,
-                 st == 0)
+            _rhs(
+                model,
+                eta,
+                sb,
+                cb,
+                cl,
+                sl,
+                klo,
+                khi,
+                n,
+                q,
+                qd,
+                z,
+                zd,
+                qdd,
+                zdd,
+                P,
+                amp,
+                kk,
+                omega2,
+                damp,
+                mass,
+                g,
+                speed,
+                ks,
+                cs,
+                phi,
+                G,
+                rr,
+                Gn,
+                st == 0,
+            )
             wm = 0.0
             wd = 0.0
             am = 0.0
@@ -393,8 +481,12 @@ def run(model, n, x, span, rhoA, omega, zeta, mass, g, speed, ks, cs,
                     abuf[e] = abuf[e + 1]
                 abuf[4] = am
                 nbuf += 1
-                if (nbuf >= 5 and abs(abuf[2]) >= abs(abuf[1]) and abs(abuf[2]) >= abs(abuf[3])
-                        and abs(abuf[2]) > 0.5 * acc_max):
+                if (
+                    nbuf >= 5
+                    and abs(abuf[2]) >= abs(abuf[1])
+                    and abs(abuf[2]) >= abs(abuf[3])
+                    and abs(abuf[2]) > 0.5 * acc_max
+                ):
                     ap = _quartic_peak(abuf)
                     if ap > acc_max:
                         acc_max = ap
@@ -429,9 +521,38 @@ def run(model, n, x, span, rhoA, omega, zeta, mass, g, speed, ks, cs,
                 tzd[k] = zd[k] + h2 * zdd[k]
             sb2 = sb * ch + cb * sh
             cb2 = cb * ch - sb * sh
-            _rhs(model, eta, sb2, cb2, cl, sl, klo, khi, n, tq, tv, tz, tzd, qdd, zdd, P, amp, kk,
-                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr, Gn,
-                 True)
+            _rhs(
+                model,
+                eta,
+                sb2,
+                cb2,
+                cl,
+                sl,
+                klo,
+                khi,
+                n,
+                tq,
+                tv,
+                tz,
+                tzd,
+                qdd,
+                zdd,
+                P,
+                amp,
+                kk,
+                omega2,
+                damp,
+                mass,
+                g,
+                speed,
+                ks,
+                cs,
+                phi,
+                G,
+                rr,
+                Gn,
+                True,
+            )
             for i in range(n):
                 sq[i] += 2.0 * tv[i]
                 sv[i] += 2.0 * qdd[i]
@@ -446,9 +567,38 @@ def run(model, n, x, span, rhoA, omega, zeta, mass, g, speed, ks, cs,
                 vz = tzd[k]
                 tz[k] = z[k] + h2 * vz
                 tzd[k] = zd[k] + h2 * zdd[k]
-            _rhs(model, eta, sb2, cb2, cl, sl, klo, khi, n, tq, tv, tz, tzd, qdd, zdd, P, amp, kk,
-                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr, Gn,
-                 False)
+            _rhs(
+                model,
+                eta,
+                sb2,
+                cb2,
+                cl,
+                sl,
+                klo,
+                khi,
+                n,
+                tq,
+                tv,
+                tz,
+                tzd,
+                qdd,
+                zdd,
+                P,
+                amp,
+                kk,
+                omega2,
+                damp,
+                mass,
+                g,
+                speed,
+                ks,
+                cs,
+                phi,
+                G,
+                rr,
+                Gn,
+                False,
+            )
             for i in range(n):
                 sq[i] += 2.0 * tv[i]
                 sv[i] += 2.0 * qdd[i]
@@ -465,9 +615,38 @@ def run(model, n, x, span, rhoA, omega, zeta, mass, g, speed, ks, cs,
                 tzd[k] = zd[k] + h * zdd[k]
             sb4 = sb2 * ch + cb2 * sh
             cb4 = cb2 * ch - sb2 * sh
-            _rhs(model, eta, sb4, cb4, cl, sl, klo, khi, n, tq, tv, tz, tzd, qdd, zdd, P, amp, kk,
-                 omega2, damp, mass, g, speed, ks, cs, phi, G, rr, Gn,
-                 True)
+            _rhs(
+                model,
+                eta,
+                sb4,
+                cb4,
+                cl,
+                sl,
+                klo,
+                khi,
+                n,
+                tq,
+                tv,
+                tz,
+                tzd,
+                qdd,
+                zdd,
+                P,
+                amp,
+                kk,
+                omega2,
+                damp,
+                mass,
+                g,
+                speed,
+                ks,
+                cs,
+                phi,
+                G,
+                rr,
+                Gn,
+                True,
+            )
             h6 = h / 6.0
             for i in range(n):
                 q[i] += h6 * (sq[i] + tv[i])
@@ -478,7 +657,7 @@ def run(model, n, x, span, rhoA, omega, zeta, mass, g, speed, ks, cs,
     return w_max, acc_max, c_min, w_max_nodes
 
 
-@njit(cache=True, nogil=True, error_model='numpy', boundscheck=False)
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
 def _phi1(zc):
     """(e^z - 1) / z for complex z, with its Taylor series near 0 (no cancellation)."""
     if abs(zc) < 1e-3:
@@ -486,7 +665,7 @@ def _phi1(zc):
     return (np.exp(zc) - 1.0) / zc
 
 
-@njit(cache=True, nogil=True, error_model='numpy', boundscheck=False)
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
 def _mode_step(om, zeta, Om, h):
     """Exact one-step maps of q'' + 2 zeta om q' + om^2 q = a sin(Om tau) + b cos(Om tau).
 
@@ -517,9 +696,10 @@ def _mode_step(om, zeta, Om, h):
     return F11, F12, F21, F22, Q.imag, Q.real, Qd.imag, Qd.real
 
 
-@njit(cache=True, nogil=True, error_model='numpy', boundscheck=False)
-def run_force(n, x, span, rhoA, omega, zeta, mass, g, speed, h_target, tail_time, store,
-              t_out, w_out, a_out):
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
+def run_force(
+    n, x, span, rhoA, omega, zeta, mass, g, speed, h_target, tail_time, store, t_out, w_out, a_out
+):
     """Moving forces, exact per mode.  Returns (w_max, acc_max, w_max_nodes).
 
     Between two events the modal load of mode i is sum_k M_k g w_i(v t - x_k) = alpha sin(Om_i t)
@@ -655,3 +835,226 @@ def n_nodes(x, span, speed, h_target, tail_time):
     for p in range(ns.shape[0]):
         total += ns[p]
     return total
+
+
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
+def _shapes_at(s, x, klo, khi, n, amp, kk, mass, g, phi, dphi, A, C, F, Lf):
+    """Shape values and the modal matrices of Eq. (10)-(17) at leading-axle distance s.
+
+    phi[a, i] = w_i(X_k), dphi[a, i] = w_i'(X_k) for the axles k = klo + a on the span
+    (X_k = s - x_k); A = sum_k M_k phi_k phi_k^T, C = sum_k M_k phi_k dphi_k^T, F = g sum_k M_k
+    phi_k, returned as A k^2 (A_ij k_j^2) and -2 C; Lf = Cholesky factor of I + A (lower) with
+    its diagonal replaced by the reciprocals.  Speed-independent: shared by a batch.
+    """
+    m = khi - klo + 1
+    for a in range(m):
+        th = kk[0] * (s - x[klo + a])
+        s1 = math.sin(th)
+        c1 = math.cos(th)
+        sv = s1
+        cv = c1
+        for i in range(n):
+            phi[a, i] = amp * sv
+            dphi[a, i] = amp * kk[i] * cv
+            sv, cv = sv * c1 + cv * s1, cv * c1 - sv * s1
+    for i in range(n):
+        f = 0.0
+        for a in range(m):
+            f += mass[klo + a] * phi[a, i]
+        F[i] = g * f
+        for j in range(n):
+            acc = 0.0
+            acc2 = 0.0
+            for a in range(m):
+                mk = mass[klo + a]
+                acc += mk * phi[a, i] * phi[a, j]
+                acc2 += mk * phi[a, i] * dphi[a, j]
+            A[i, j] = acc * kk[j] * kk[j]  # A k^2 (stiffness term of Eq. 15, over v^2)
+            C[i, j] = -2.0 * acc2  # (damping term of Eq. 13, over v)
+            Lf[i, j] = acc + (1.0 if i == j else 0.0)
+    _chol(Lf, n)
+    for i in range(n):
+        Lf[i, i] = 1.0 / Lf[i, i]  # reciprocal diagonal, for _batch_rhs
+
+
+@njit(
+    cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True, inline="always"
+)
+def _batch_rhs(n, v, q, qd, out, omega2, damp, kk2, A, C, F, Lf):
+    """q'' of one speed from the shared matrices: (I + A) q'' = b0 + F - 2 v C q' + v^2 A k^2 q
+    (A, C as returned by _shapes_at: A k^2 and -2 C; Lf with reciprocal diagonal)."""
+    for i in range(n):
+        c = 0.0
+        k = 0.0
+        for j in range(n):
+            c += C[i, j] * qd[j]
+            k += A[i, j] * q[j]
+        out[i] = F[i] - damp[i] * qd[i] - omega2[i] * q[i] + v * (c + v * k)
+    for a in range(n):
+        acc = out[a]
+        for e in range(a):
+            acc -= Lf[a, e] * out[e]
+        out[a] = acc * Lf[a, a]
+    for a in range(n - 1, -1, -1):
+        acc = out[a]
+        for e in range(a + 1, n):
+            acc -= Lf[e, a] * out[e]
+        out[a] = acc * Lf[a, a]
+
+
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
+def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
+    """Moving masses, several speeds in lock-step in distance.  Returns (w_max, acc_max,
+    contact_min), arrays over ``speeds``; same definitions as ``run`` (forced phase only).
+
+    All speeds step through the same positions s = v t of the leading axle (pieces between the
+    entry/exit distances x_k and x_k + l, steps <= ds_target), so the mode shapes at the axles and
+    the modal matrices of Eq. (10)-(17) with their Cholesky factor are computed once per RK4
+    stage position for the whole batch; each speed then advances by classical RK4 in time with
+    h = ds / v (the paper's M q'' + C q' + K q = F form, K = v^2 x the A k^2 term).  ds_target
+    must be <= v h_target(v) for every speed of the batch (solver.core picks it).
+    """
+    G = speeds.shape[0]
+    s_a, s_b, ns, klo_a, khi_a, n_forced = pieces(x, span, 1.0, ds_target, 0.0)
+    mmax = 1
+    for p in range(n_forced):
+        mmax = max(mmax, khi_a[p] - klo_a[p] + 1)
+    amp = math.sqrt(2.0 / (rhoA * span))
+    kk = np.empty(n)
+    kk2 = np.empty(n)
+    omega2 = np.empty(n)
+    damp = np.empty(n)
+    wmid = np.empty(n)
+    for i in range(n):
+        kk[i] = (i + 1) * math.pi / span
+        kk2[i] = kk[i] * kk[i]
+        omega2[i] = omega[i] * omega[i]
+        damp[i] = 2.0 * zeta * omega[i]
+        rem = (i + 1) % 4
+        wmid[i] = amp * (1.0 if rem == 1 else (-1.0 if rem == 3 else 0.0))
+    phi0 = np.empty((mmax, n))
+    dphi0 = np.empty((mmax, n))
+    phi1 = np.empty((mmax, n))
+    dphi1 = np.empty((mmax, n))
+    A0 = np.empty((n, n))
+    C0 = np.empty((n, n))
+    F0 = np.empty(n)
+    L0 = np.empty((n, n))
+    A1 = np.empty((n, n))
+    C1 = np.empty((n, n))
+    F1 = np.empty(n)
+    L1 = np.empty((n, n))
+    q = np.zeros((G, n))
+    qd = np.zeros((G, n))
+    qdd = np.zeros((G, n))
+    k1 = np.empty(n)
+    tq = np.empty(n)
+    tv = np.empty(n)
+    sq = np.empty(n)
+    sv = np.empty(n)
+    w_max = np.zeros(G)
+    acc_max = np.zeros(G)
+    c_min = np.full(G, np.inf)
+    w_prev = np.zeros(G)
+    d_prev = np.zeros(G)
+    abuf = np.zeros((G, 5))
+    fb = np.empty(5)
+    node = 0
+    for p in range(n_forced):
+        klo = klo_a[p]
+        khi = khi_a[p]
+        m = khi - klo + 1
+        nst = ns[p]
+        ds = (s_b[p] - s_a[p]) / nst
+        nbuf = 0
+        _shapes_at(s_a[p], x, klo, khi, n, amp, kk, mass, g, phi0, dphi0, A0, C0, F0, L0)
+        for st in range(nst + 1):
+            s = s_a[p] + st * ds
+            # node outputs (stage 1 of the next step) for every speed
+            for b in range(G):
+                v = speeds[b]
+                for i in range(n):
+                    tq[i] = q[b, i]
+                    tv[i] = qd[b, i]
+                _batch_rhs(n, v, tq, tv, k1, omega2, damp, kk2, A0, C0, F0, L0)
+                wm = 0.0
+                wd = 0.0
+                am = 0.0
+                for i in range(n):
+                    qdd[b, i] = k1[i]
+                    wm += wmid[i] * q[b, i]
+                    wd += wmid[i] * qd[b, i]
+                    am += wmid[i] * k1[i]
+                if not (node > 0 and st == 0):
+                    if node > 0 and d_prev[b] > 0.0 and wd <= 0.0:
+                        hm = _hermite_max(w_prev[b], d_prev[b], wm, wd, ds / v)
+                        if hm > w_max[b]:
+                            w_max[b] = hm
+                    if wm > w_max[b]:
+                        w_max[b] = wm
+                    if abs(am) > acc_max[b]:
+                        acc_max[b] = abs(am)
+                    for e in range(4):
+                        abuf[b, e] = abuf[b, e + 1]
+                    abuf[b, 4] = am
+                    if (
+                        nbuf >= 4
+                        and abs(abuf[b, 2]) >= abs(abuf[b, 1])
+                        and abs(abuf[b, 2]) >= abs(abuf[b, 3])
+                        and abs(abuf[b, 2]) > 0.5 * acc_max[b]
+                    ):
+                        for e in range(5):
+                            fb[e] = abuf[b, e]
+                        ap = _quartic_peak(fb)
+                        if ap > acc_max[b]:
+                            acc_max[b] = ap
+                # contact forces P_k = M_k (g - phi.q'' - 2 v dphi.q' + v^2 k^2 phi.q)
+                for a in range(m):
+                    wdd = 0.0
+                    for i in range(n):
+                        wdd += (
+                            phi0[a, i] * (k1[i] - v * v * kk2[i] * q[b, i])
+                            + 2.0 * v * dphi0[a, i] * qd[b, i]
+                        )
+                    pk = mass[klo + a] * (g - wdd)
+                    if pk < c_min[b]:
+                        c_min[b] = pk
+                w_prev[b] = wm
+                d_prev[b] = wd
+            if not (node > 0 and st == 0):
+                nbuf += 1
+            if st == nst:
+                break
+            node += 1
+            _shapes_at(s + 0.5 * ds, x, klo, khi, n, amp, kk, mass, g, phi1, dphi1, A1, C1, F1, L1)
+            # the end position overwrites the start's (its node outputs are done)
+            _shapes_at(s + ds, x, klo, khi, n, amp, kk, mass, g, phi0, dphi0, A0, C0, F0, L0)
+            for b in range(G):
+                v = speeds[b]
+                h = ds / v
+                h2 = 0.5 * h
+                for i in range(n):
+                    sq[i] = qd[b, i]
+                    sv[i] = qdd[b, i]
+                    tq[i] = q[b, i] + h2 * qd[b, i]
+                    tv[i] = qd[b, i] + h2 * qdd[b, i]
+                _batch_rhs(n, v, tq, tv, k1, omega2, damp, kk2, A1, C1, F1, L1)
+                for i in range(n):
+                    sq[i] += 2.0 * tv[i]
+                    sv[i] += 2.0 * k1[i]
+                    vv = tv[i]
+                    tq[i] = q[b, i] + h2 * vv
+                    tv[i] = qd[b, i] + h2 * k1[i]
+                _batch_rhs(n, v, tq, tv, k1, omega2, damp, kk2, A1, C1, F1, L1)
+                for i in range(n):
+                    sq[i] += 2.0 * tv[i]
+                    sv[i] += 2.0 * k1[i]
+                    vv = tv[i]
+                    tq[i] = q[b, i] + h * vv
+                    tv[i] = qd[b, i] + h * k1[i]
+                _batch_rhs(n, v, tq, tv, k1, omega2, damp, kk2, A0, C0, F0, L0)
+                h6 = h / 6.0
+                for i in range(n):
+                    q[b, i] += h6 * (sq[i] + tv[i])
+                    qd[b, i] += h6 * (sv[i] + k1[i])
+    return w_max, acc_max, c_min

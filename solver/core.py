@@ -19,13 +19,18 @@ UNIT / SIGN CONTRACT (holds for every public function and result of this package
   w_n = w_mid / W_stat, DAF = max w_n over the forced phase (paper Sec. 4 for equal axles).
 
 Numerics: mass-normalised modes w_i = sqrt(2/(rhoA l)) sin(i pi x/l), omega_i = (i pi/l)^2
-sqrt(EI/rhoA) (paper Sec. 4).  Moving forces: exact per mode (the load of each mode is one
-harmonic between events; exact one-step maps, no truncation error).  Masses and oscillators:
-classical RK4 with a fixed number of steps per piece between the
-sorted entry/exit event times (the coefficient matrices of Eq. 9 are continuous but have kinks
-there), step <= T_top / steps_per_period, T_top = period of the highest mode included (or of the
-suspension, if faster).  The DAF maximum between nodes is refined with the cubic Hermite
-interpolant through (w_mid, dw_mid/dt), so sampling does not limit its accuracy.
+sqrt(EI/rhoA) (paper Sec. 4).  The passage is cut into pieces between the sorted entry/exit
+event times x_k/v and (x_k + l)/v (the coefficient matrices of Eq. 9 are continuous but have
+kinks there), each piece into equal steps <= T_top / steps_per_period, T_top = period of the
+highest mode included (or of the suspension, if faster).
+* Moving forces: exact per mode (between events the load of each mode is one harmonic; exact
+  one-step maps, no truncation error; the step only sets the sampling).
+* Masses and oscillators: classical RK4; for long passages the steps per period grow with the
+  number of periods (_rk4_steps_per_period) to keep the DAF error < 1e-4.  Moving-mass sweeps
+  run speeds in lock-step batches stepping in distance (shared shapes and modal matrices).
+The DAF maximum between nodes is refined with the cubic Hermite interpolant through (w_mid,
+dw_mid/dt); the acceleration peak with (acc, jerk) for forces and a quartic through 5 nodes for
+the RK4 models; contact_min is taken at nodes.
 """
 
 from __future__ import annotations
@@ -91,7 +96,7 @@ class SimulationResult:
     daf           w_max / W_stat (Hermite-refined maximum; paper Sec. 4 for equal axles)
     w_max         max midspan deflection over the forced phase (Hermite-refined), m
     acc_max       max |acc_mid| over the forced phase, m/s^2 (force model: Hermite-refined from
-                  the exact jerk; mass/oscillator: at nodes)
+                  the exact jerk; mass/oscillator: quartic through 5 nodes around the peak)
     contact_min   min contact force of any axle on the span (at nodes), N
     t_forced_end  (x_(N-1) + l)/v, s
     w_stat        M_max g l^3/(48 EI) with M_max the HEAVIEST axle mass, m
@@ -111,7 +116,7 @@ class SimulationResult:
     speed: float
     model: str
     n_modes: int
-    steps_per_period: int
+    steps_per_period: int  # as requested; RK4 models may use more (_rk4_steps_per_period)
     w_max: float
 
 
@@ -210,8 +215,9 @@ def _per_axle(name, value, N, positive):
     if arr.ndim == 0:
         arr = np.full(N, float(arr))
     elif arr.ndim != 1 or arr.size != N:
-        raise ValueError(f"{name} must be a scalar or have one value per axle ({N}), "
-                         f"got shape {arr.shape}")
+        raise ValueError(
+            f"{name} must be a scalar or have one value per axle ({N}), got shape {arr.shape}"
+        )
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{name} must be finite")
     if positive and np.any(arr <= 0.0):
@@ -232,8 +238,10 @@ def _axles(n_axles, spacing, axle_mass, axle_positions, axle_masses):
     new = (axle_positions, axle_masses)
     if any(v is not None for v in new):
         if n_axles is not None or axle_mass is not None or spacing is not None:
-            raise ValueError("give the train either as axle_positions/axle_masses or as "
-                             "n_axles/spacing/axle_mass, not both")
+            raise ValueError(
+                "give the train either as axle_positions/axle_masses or as "
+                "n_axles/spacing/axle_mass, not both"
+            )
         if axle_positions is None:
             raise ValueError("axle_positions is required with axle_masses")
         if axle_masses is None:
@@ -248,15 +256,18 @@ def _axles(n_axles, spacing, axle_mass, axle_positions, axle_masses):
             raise ValueError("axle_positions must be finite (m)")
         if x.size > 1 and not np.all(np.diff(x) > 0.0):
             i = int(np.flatnonzero(np.diff(x) <= 0.0)[0])
-            raise ValueError(f"axle_positions must be strictly increasing (from the leading "
-                             f"axle backwards); axle {i + 1} at {x[i + 1]!r} m follows {x[i]!r} m")
+            raise ValueError(
+                f"axle_positions must be strictly increasing (from the leading "
+                f"axle backwards); axle {i + 1} at {x[i + 1]!r} m follows {x[i]!r} m"
+            )
         if x[0] != 0.0:
             x = x - x[0]
         m = _per_axle("axle_masses", axle_masses, x.size, positive=True)
         return np.ascontiguousarray(x), m
     if n_axles is None and axle_mass is None and spacing is None:
-        raise ValueError("give the train: axle_positions and axle_masses (or n_axles, spacing "
-                         "and axle_mass)")
+        raise ValueError(
+            "give the train: axle_positions and axle_masses (or n_axles, spacing and axle_mass)"
+        )
     if n_axles is None:
         raise ValueError("n_axles is required with spacing/axle_mass")
     N = _int_range("n_axles", old[0], 1)
@@ -338,8 +349,23 @@ def _rk4_steps_per_period(spp, omega_top, t_pass):
     return int(math.ceil(spp * (n_p / RK4_REF_PERIODS) ** 0.25))
 
 
-def _setup(EI, rhoA, span, n_axles, spacing, axle_mass, axle_positions, axle_masses, model,
-           n_modes, damping, steps_per_period, suspension_stiffness, suspension_damping, gravity):
+def _setup(
+    EI,
+    rhoA,
+    span,
+    n_axles,
+    spacing,
+    axle_mass,
+    axle_positions,
+    axle_masses,
+    model,
+    n_modes,
+    damping,
+    steps_per_period,
+    suspension_stiffness,
+    suspension_damping,
+    gravity,
+):
     EI = _pos("EI", EI)
     rhoA = _pos("rhoA", rhoA)
     span = _pos("span", span)
@@ -372,8 +398,24 @@ def _setup(EI, rhoA, span, n_axles, spacing, axle_mass, axle_positions, axle_mas
         if suspension_stiffness is not None:
             _per_axle("suspension_stiffness", suspension_stiffness, N, positive=True)
         _per_axle("suspension_damping", suspension_damping, N, positive=False)
-    return _Setup(model, _MODELS[model], n, N, span, rhoA, EI, omega, zeta, x, masses, ks, cs,
-                  spp, omega_top, g)
+    return _Setup(
+        model,
+        _MODELS[model],
+        n,
+        N,
+        span,
+        rhoA,
+        EI,
+        omega,
+        zeta,
+        x,
+        masses,
+        ks,
+        cs,
+        spp,
+        omega_top,
+        g,
+    )
 
 
 def _speeds_array(speeds):
@@ -421,19 +463,64 @@ _D2 = np.empty((1, 1))
 def _one(s, v, h, tail=0.0, store=False, keep=False, t=_D1, w=_D1, a=_D1, p=_D2, z=_D2):
     """One passage: (w_max, acc_max, contact_min) from the exact force kernel or RK4."""
     if s.code == _k.MODEL_FORCE:
-        wmax, amax, _ = _k.run_force(s.n, s.x, s.span, s.rhoA, s.omega, s.zeta, s.masses, s.g,
-                                     v, h, tail, store, t, w, a)
+        wmax, amax, _ = _k.run_force(
+            s.n, s.x, s.span, s.rhoA, s.omega, s.zeta, s.masses, s.g, v, h, tail, store, t, w, a
+        )
         return wmax, amax, float(s.masses.min()) * s.g
-    wmax, amax, cmin, _ = _k.run(s.code, s.n, s.x, s.span, s.rhoA, s.omega, s.zeta, s.masses,
-                                 s.g, v, s.ks, s.cs, h, tail, store, keep, t, w, a, p, z)
+    wmax, amax, cmin, _ = _k.run(
+        s.code,
+        s.n,
+        s.x,
+        s.span,
+        s.rhoA,
+        s.omega,
+        s.zeta,
+        s.masses,
+        s.g,
+        v,
+        s.ks,
+        s.cs,
+        h,
+        tail,
+        store,
+        keep,
+        t,
+        w,
+        a,
+        p,
+        z,
+    )
     return wmax, amax, cmin
 
 
-def _legacy_rk4_force(s, v):
-    """The pre-exact path for moving forces (RK4 at s.spp), kept for benchmarks/bench_trains."""
+def _legacy_rk4(s, v):
+    """(w_max, acc_max, contact_min) by fixed-step RK4 at h = T_top / s.spp for any model: the
+    pre-change paths (moving forces before the exact solver; masses before the long-passage step
+    rule).  Private; kept so that benchmarks/bench_trains.py can time old and new in one run."""
     h = 2.0 * math.pi / s.omega_top / s.spp
-    return _k.run(_k.MODEL_FORCE, s.n, s.x, s.span, s.rhoA, s.omega, s.zeta, s.masses, s.g, v,
-                  s.ks, s.cs, h, 0.0, False, False, _D1, _D1, _D1, _D2, _D2)[:3]
+    return _k.run(
+        s.code,
+        s.n,
+        s.x,
+        s.span,
+        s.rhoA,
+        s.omega,
+        s.zeta,
+        s.masses,
+        s.g,
+        v,
+        s.ks,
+        s.cs,
+        h,
+        0.0,
+        False,
+        False,
+        _D1,
+        _D1,
+        _D1,
+        _D2,
+        _D2,
+    )[:3]
 
 
 # --------------------------------------------------------------------------- public API
@@ -446,11 +533,28 @@ _TRAIN_DOC = """
     both or neither is a ValueError.  Forces are M_k g."""
 
 
-def simulate(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None, speed,
-             axle_positions=None, axle_masses=None, model="mass", n_modes=3, damping=0.0,
-             steps_per_period=DEFAULT_STEPS_PER_PERIOD, tail_periods=0.0,
-             suspension_stiffness=None, suspension_damping=0.0, gravity=GRAVITY,
-             keep_axle_histories=True, workers=None):
+def simulate(
+    *,
+    EI,
+    rhoA,
+    span,
+    n_axles=None,
+    spacing=None,
+    axle_mass=None,
+    speed,
+    axle_positions=None,
+    axle_masses=None,
+    model="mass",
+    n_modes=3,
+    damping=0.0,
+    steps_per_period=DEFAULT_STEPS_PER_PERIOD,
+    tail_periods=0.0,
+    suspension_stiffness=None,
+    suspension_damping=0.0,
+    gravity=GRAVITY,
+    keep_axle_histories=True,
+    workers=None,
+):
     """Time history of one passage of a train (paper Eq. 1-22; oscillator: Yang et al. 2000).
 
     EI [N m^2], rhoA [kg/m], span l [m], speed v [m/s]; model "mass" (Eq. 9-18, eta = 1), "force"
@@ -468,9 +572,23 @@ def simulate(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None, spee
     Returns SimulationResult (positive DOWN; see the module contract).  DAF = w_max / W_stat,
     W_stat = M_max g l^3/(48 EI) of the heaviest axle (paper Sec. 4 for equal axles).
     """
-    s = _setup(EI, rhoA, span, n_axles, spacing, axle_mass, axle_positions, axle_masses, model,
-               n_modes, damping, steps_per_period, suspension_stiffness, suspension_damping,
-               gravity)
+    s = _setup(
+        EI,
+        rhoA,
+        span,
+        n_axles,
+        spacing,
+        axle_mass,
+        axle_positions,
+        axle_masses,
+        model,
+        n_modes,
+        damping,
+        steps_per_period,
+        suspension_stiffness,
+        suspension_damping,
+        gravity,
+    )
     v = _pos("speed", speed)
     if workers is not None:
         _int_range("workers", workers, 1)
@@ -485,13 +603,15 @@ def simulate(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None, spee
     na = s.N if keep else 0
     p = np.full((na, nt), np.nan)
     z = np.full((na, nt), np.nan)
-    wmax, amax, cmin = _one(s, v, h, tail, True, keep, t, w, a, p if keep else _D2,
-                            z if keep else _D2)
+    wmax, amax, cmin = _one(
+        s, v, h, tail, True, keep, t, w, a, p if keep else _D2, z if keep else _D2
+    )
     if keep and s.code == _k.MODEL_FORCE:
         # constant forces M_k g while on the span [x_k / v, (x_k + l) / v] (kernel's tolerance)
         eps = 1e-10 * s.passage_time(v)
-        on = (t[None, :] >= s.x[:, None] / v - eps) & (t[None, :] <= (s.x[:, None] + s.span) / v
-                                                       + eps)
+        on = (t[None, :] >= s.x[:, None] / v - eps) & (
+            t[None, :] <= (s.x[:, None] + s.span) / v + eps
+        )
         p[on] = np.broadcast_to(s.masses[:, None] * s.g, p.shape)[on]
         z[on] = 0.0
     ws = s.w_stat
@@ -500,27 +620,89 @@ def simulate(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None, spee
     wn = w / ws
     wn.setflags(write=False)
     return SimulationResult(
-        t=t, w_mid=w, w_n=wn, acc_mid=a, contact_force=p, body_disp=z, daf=float(wmax / ws),
-        acc_max=float(amax), contact_min=float(cmin), t_forced_end=s.passage_time(v), w_stat=ws,
-        speed=v, model=s.model, n_modes=s.n, steps_per_period=s.spp, w_max=float(wmax),
+        t=t,
+        w_mid=w,
+        w_n=wn,
+        acc_mid=a,
+        contact_force=p,
+        body_disp=z,
+        daf=float(wmax / ws),
+        acc_max=float(amax),
+        contact_min=float(cmin),
+        t_forced_end=s.passage_time(v),
+        w_stat=ws,
+        speed=v,
+        model=s.model,
+        n_modes=s.n,
+        steps_per_period=s.spp,
+        w_max=float(wmax),
     )
 
 
+#: Moving-mass sweeps: speeds sorted and cut into lock-step batches of at most _BATCH_MAX speeds
+#: spanning at most a factor _BATCH_SPREAD (the batch steps at the distance step of its slowest
+#: member, so faster members take up to this factor more steps than alone).
+_BATCH_SPREAD = 1.06
+_BATCH_MAX = 48
+#: Lock-step batches only below this many modes (their per-speed cost grows as n^2).
+_BATCH_MODES = 10
+
+
+def _batches(s, flat):
+    """Index arrays of the lock-step batches of ``flat`` (independent of the thread count)."""
+    order = np.argsort(flat, kind="stable")
+    out = []
+    start = 0
+    for j in range(1, order.size + 1):
+        if (
+            j == order.size
+            or flat[order[j]] > _BATCH_SPREAD * flat[order[start]]
+            or j - start >= _BATCH_MAX
+        ):
+            out.append(order[start:j])
+            start = j
+    return out
+
+
 def _run_speeds(s, flat, workers=None):
-    """(w_max, acc_max, contact_min) for the 1-D speeds ``flat``: the GIL-free kernel, one call
-    per speed, on interleaved subsets of the speeds, one per thread (in this thread if one)."""
+    """(w_max, acc_max, contact_min) for the 1-D speeds ``flat`` on ``workers`` threads.
+
+    Moving masses (n_modes <= _BATCH_MODES, two or more speeds): lock-step batches
+    (_kernel.run_mass_batch: mode shapes and modal matrices shared per RK4 stage position, step in
+    distance ds = min over the batch of v h_target(v)).  Otherwise one GIL-free kernel call per
+    speed.  Work items are spread over the threads interleaved; a lone item runs in this thread.
+    """
     nv = flat.size
     wmax = np.empty(nv)
     amax = np.empty(nv)
     cmin = np.empty(nv)
-    nth = _workers(workers, nv)
+    if s.code == _k.MODEL_MASS and s.n <= _BATCH_MODES and nv > 1:
+        items = _batches(s, flat)
 
-    def part(j):
-        for i in range(j, nv, nth):
+        def do(idx):
+            v = np.ascontiguousarray(flat[idx])
+            ds = min(float(u) * s.h_target(float(u)) for u in v)
+            w_, a_, c_ = _k.run_mass_batch(
+                s.n, s.x, s.span, s.rhoA, s.omega, s.zeta, s.masses, s.g, v, ds
+            )
+            wmax[idx] = w_
+            amax[idx] = a_
+            cmin[idx] = c_
+    else:
+        items = [np.array([i]) for i in range(nv)]
+
+        def do(idx):
+            i = int(idx[0])
             v = float(flat[i])
             wmax[i], amax[i], cmin[i] = _one(s, v, s.h_target(v))
 
-    _parallel(part, nv, nth)
+    nth = _workers(workers, len(items))
+
+    def part(j):
+        for m in range(j, len(items), nth):
+            do(items[m])
+
+    _parallel(part, len(items), nth)
     return wmax, amax, cmin
 
 
@@ -532,10 +714,26 @@ def _sweep_setup(s, speeds, workers=None):
     return arr, wmax.reshape(arr.shape), amax.reshape(arr.shape), cmin.reshape(arr.shape)
 
 
-def sweep(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None, speeds,
-          axle_positions=None, axle_masses=None, model="mass", n_modes=3, damping=0.0,
-          steps_per_period=DEFAULT_STEPS_PER_PERIOD, suspension_stiffness=None,
-          suspension_damping=0.0, gravity=GRAVITY, workers=None):
+def sweep(
+    *,
+    EI,
+    rhoA,
+    span,
+    n_axles=None,
+    spacing=None,
+    axle_mass=None,
+    speeds,
+    axle_positions=None,
+    axle_masses=None,
+    model="mass",
+    n_modes=3,
+    damping=0.0,
+    steps_per_period=DEFAULT_STEPS_PER_PERIOD,
+    suspension_stiffness=None,
+    suspension_damping=0.0,
+    gravity=GRAVITY,
+    workers=None,
+):
     """DAF, peak midspan deflection/acceleration and minimum contact force for many speeds.
 
     Same physical arguments and units as :func:`simulate` (paper Eq. 1-22); ``speeds`` [m/s] is an
@@ -548,34 +746,97 @@ def sweep(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None, speeds,
     [m], acc_max [m/s^2] (max |acc_mid| over the forced phase), contact_min [N] (min over axles on
     the span and nodes); w_stat of the heaviest axle.
     """
-    s = _setup(EI, rhoA, span, n_axles, spacing, axle_mass, axle_positions, axle_masses, model,
-               n_modes, damping, steps_per_period, suspension_stiffness, suspension_damping,
-               gravity)
+    s = _setup(
+        EI,
+        rhoA,
+        span,
+        n_axles,
+        spacing,
+        axle_mass,
+        axle_positions,
+        axle_masses,
+        model,
+        n_modes,
+        damping,
+        steps_per_period,
+        suspension_stiffness,
+        suspension_damping,
+        gravity,
+    )
     arr, wmax, amax, cmin = _sweep_setup(s, speeds, workers)
-    return SweepResult(speeds=arr.copy(), daf=wmax / s.w_stat, acc_max=amax, contact_min=cmin,
-                       w_stat=s.w_stat, model=s.model, n_modes=s.n, steps_per_period=s.spp,
-                       w_max=wmax)
+    return SweepResult(
+        speeds=arr.copy(),
+        daf=wmax / s.w_stat,
+        acc_max=amax,
+        contact_min=cmin,
+        w_stat=s.w_stat,
+        model=s.model,
+        n_modes=s.n,
+        steps_per_period=s.spp,
+        w_max=wmax,
+    )
 
 
-def daf_spectrum(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None, speeds,
-                 axle_positions=None, axle_masses=None, model="mass", n_modes=3, damping=0.0,
-                 steps_per_period=DEFAULT_STEPS_PER_PERIOD, suspension_stiffness=None,
-                 suspension_damping=0.0, gravity=GRAVITY, workers=None):
+def daf_spectrum(
+    *,
+    EI,
+    rhoA,
+    span,
+    n_axles=None,
+    spacing=None,
+    axle_mass=None,
+    speeds,
+    axle_positions=None,
+    axle_masses=None,
+    model="mass",
+    n_modes=3,
+    damping=0.0,
+    steps_per_period=DEFAULT_STEPS_PER_PERIOD,
+    suspension_stiffness=None,
+    suspension_damping=0.0,
+    gravity=GRAVITY,
+    workers=None,
+):
     """DAF = max_t W(l/2,t)/W_stat over the forced phase for each speed (paper Sec. 4, Fig. 2-3).
 
     Units and arguments (train forms, ``workers``) as :func:`sweep`; returns an ndarray of the
     shape of ``speeds``.
     """
-    return sweep(EI=EI, rhoA=rhoA, span=span, n_axles=n_axles, spacing=spacing,
-                 axle_mass=axle_mass, axle_positions=axle_positions, axle_masses=axle_masses,
-                 speeds=speeds, model=model, n_modes=n_modes, damping=damping,
-                 steps_per_period=steps_per_period, suspension_stiffness=suspension_stiffness,
-                 suspension_damping=suspension_damping, gravity=gravity, workers=workers).daf
+    return sweep(
+        EI=EI,
+        rhoA=rhoA,
+        span=span,
+        n_axles=n_axles,
+        spacing=spacing,
+        axle_mass=axle_mass,
+        axle_positions=axle_positions,
+        axle_masses=axle_masses,
+        speeds=speeds,
+        model=model,
+        n_modes=n_modes,
+        damping=damping,
+        steps_per_period=steps_per_period,
+        suspension_stiffness=suspension_stiffness,
+        suspension_damping=suspension_damping,
+        gravity=gravity,
+        workers=workers,
+    ).daf
 
 
-def estimate_work(EI, rhoA, span, axle_positions, speeds, n_modes=3,
-                  steps_per_period=DEFAULT_STEPS_PER_PERIOD, model="mass", *,
-                  suspension_stiffness=None, axle_masses=1.0, tail_periods=0.0):
+def estimate_work(
+    EI,
+    rhoA,
+    span,
+    axle_positions,
+    speeds,
+    n_modes=3,
+    steps_per_period=DEFAULT_STEPS_PER_PERIOD,
+    model="mass",
+    *,
+    suspension_stiffness=None,
+    axle_masses=1.0,
+    tail_periods=0.0,
+):
     """Cost of simulating ``speeds`` before running it: WorkEstimate(steps, axle_steps,
     history_bytes).  Cheap (no kernel call): O(N + number of speeds).
 
@@ -589,16 +850,34 @@ def estimate_work(EI, rhoA, span, axle_positions, speeds, n_modes=3,
     :func:`simulate`.  Use it to refuse a run (e.g. steps > MAX_STEPS per speed, or too much
     memory) before starting it.
     """
-    s = _setup(EI, rhoA, span, None, None, None, axle_positions, axle_masses, model, n_modes,
-               0.0, steps_per_period, suspension_stiffness, 0.0, GRAVITY)
+    s = _setup(
+        EI,
+        rhoA,
+        span,
+        None,
+        None,
+        None,
+        axle_positions,
+        axle_masses,
+        model,
+        n_modes,
+        0.0,
+        steps_per_period,
+        suspension_stiffness,
+        0.0,
+        GRAVITY,
+    )
     arr = _speeds_array(speeds).ravel()
     tail = _nonneg("tail_periods", tail_periods) * 2.0 * math.pi / float(s.omega[0])
     steps = [s.steps(float(v), tail) for v in arr]
     total = int(math.ceil(sum(steps)))
     on_span = s.N * s.span / (s.length + s.span)
     nt_max = int(math.ceil(max(steps)))
-    return WorkEstimate(steps=total, axle_steps=int(math.ceil(total * on_span)),
-                        history_bytes=8 * nt_max * (4 + 2 * s.N))
+    return WorkEstimate(
+        steps=total,
+        axle_steps=int(math.ceil(total * on_span)),
+        history_bytes=8 * nt_max * (4 + 2 * s.N),
+    )
 
 
 simulate.__doc__ = simulate.__doc__.replace("{train}", _TRAIN_DOC.strip())
@@ -661,11 +940,31 @@ def _brent_min(f, a, b, xatol, maxiter=200):
     return x
 
 
-def find_resonance(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None, v_min, v_max,
-                   axle_positions=None, axle_masses=None, model="mass", n_modes=3, damping=0.0,
-                   rtol=1e-3, steps_per_period=DEFAULT_STEPS_PER_PERIOD, n_grid=None,
-                   n_candidates=2, candidate_ratio=0.8, suspension_stiffness=None,
-                   suspension_damping=0.0, gravity=GRAVITY, workers=None):
+def find_resonance(
+    *,
+    EI,
+    rhoA,
+    span,
+    n_axles=None,
+    spacing=None,
+    axle_mass=None,
+    v_min,
+    v_max,
+    axle_positions=None,
+    axle_masses=None,
+    model="mass",
+    n_modes=3,
+    damping=0.0,
+    rtol=1e-3,
+    steps_per_period=DEFAULT_STEPS_PER_PERIOD,
+    n_grid=None,
+    n_candidates=2,
+    candidate_ratio=0.8,
+    suspension_stiffness=None,
+    suspension_damping=0.0,
+    gravity=GRAVITY,
+    workers=None,
+):
     """Speed of maximum DAF in [v_min, v_max] (m/s) to relative tolerance ``rtol`` in speed.
 
     Paper Sec. 3-4 (resonance read off the DAF spectrum, Table 1).  Algorithm: a geometric coarse
@@ -687,9 +986,23 @@ def find_resonance(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None
     Returns ResonanceResult(speed [m/s], daf [-], grid_speeds, grid_daf (every evaluation),
     coarse_speeds, coarse_daf, n_evaluations).
     """
-    s = _setup(EI, rhoA, span, n_axles, spacing, axle_mass, axle_positions, axle_masses, model,
-               n_modes, damping, steps_per_period, suspension_stiffness, suspension_damping,
-               gravity)
+    s = _setup(
+        EI,
+        rhoA,
+        span,
+        n_axles,
+        spacing,
+        axle_mass,
+        axle_positions,
+        axle_masses,
+        model,
+        n_modes,
+        damping,
+        steps_per_period,
+        suspension_stiffness,
+        suspension_damping,
+        gravity,
+    )
     v_min = _pos("v_min", v_min)
     v_max = _pos("v_max", v_max)
     if not v_max > v_min:
@@ -711,8 +1024,11 @@ def find_resonance(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None
     vc = np.geomspace(v_min, v_max, n_grid)
     dc = _run_speeds(s_coarse, vc, workers)[0] / s.w_stat
     # local maxima of the coarse grid (ends included), best first
-    idx = [i for i in range(n_grid)
-           if (i == 0 or dc[i] >= dc[i - 1]) and (i == n_grid - 1 or dc[i] >= dc[i + 1])]
+    idx = [
+        i
+        for i in range(n_grid)
+        if (i == 0 or dc[i] >= dc[i - 1]) and (i == n_grid - 1 or dc[i] >= dc[i + 1])
+    ]
     idx.sort(key=lambda i: -dc[i])
     idx = [i for i in idx[:n_candidates] if dc[i] >= candidate_ratio * dc[idx[0]]]
     brackets = [(vc[max(i - 1, 0)], vc[min(i + 1, n_grid - 1)]) for i in idx]
@@ -747,6 +1063,12 @@ def find_resonance(*, EI, rhoA, span, n_axles=None, spacing=None, axle_mass=None
     V, first = np.unique(allv, return_index=True)
     D = alld[first]
     order = np.argsort(V)
-    return ResonanceResult(speed=float(best_v), daf=float(best_d), grid_speeds=V[order],
-                           grid_daf=D[order], coarse_speeds=vc, coarse_daf=dc,
-                           n_evaluations=int(V.size + vc.size))
+    return ResonanceResult(
+        speed=float(best_v),
+        daf=float(best_d),
+        grid_speeds=V[order],
+        grid_daf=D[order],
+        coarse_speeds=vc,
+        coarse_daf=dc,
+        n_evaluations=int(V.size + vc.size),
+    )
