@@ -1,8 +1,12 @@
-"""Time of a full check (confirmation + all design checks) of the default example.
+"""Time of a full check (confirmation + all design checks) of the default example, and of the
+EN 1991-2 dynamic check of the 40 m public bridge under HSLM-A (issue 11), in one run.
 
-Target (issue "Design verdicts"): <= 3 s on the 2-core reference machine. The first call in a
-process pays numba's cache load (or compile); the figure that counts is the warm call, printed
-beside it. Run: python benchmarks/bench_checks.py
+Targets: <= 3 s each on the 2-core reference machine (default example: issue "Design verdicts";
+EN check: issue 11, all ten HSLM-A trains, both axle models, all checks, no note). The first call
+in a process pays numba's cache load (or compile); the figure that counts is the warm call,
+printed beside it. The EN check is also timed per axle model (forces only, masses only) so the
+share of each is visible. Run: python benchmarks/bench_checks.py [--quick]  (--quick: one warm
+call instead of three).
 """
 
 import statistics
@@ -15,14 +19,57 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from calc import check_bridge, load_input  # noqa: E402
 from calc.resources import default_example  # noqa: E402
 
+EN_40 = {
+    # SincBridgeDynamics.jl README bridge: span 40 m, EI = 3.09e10 x 8.59 N m^2, rhoA = 34 610
+    # kg/m, zeta = 1 %; line speed 300 km/h -> speeds 144-360 km/h every 1 km/h
+    "bridge": {"span": 40.0, "EI": 3.09e10 * 8.59, "mass_per_length": 34610.0,
+               "damping_ratio": 0.01},
+    "train": {"n_axles": 10, "spacing": 18.0, "axle_mass": 17000.0},
+    "trains": ["HSLM-A"],
+    "line": {"max_speed": "300 km/h"},
+    "analysis": {"models": ["force", "mass"], "confirm": False},
+}
+
+
+def _timed(d: dict, repeat: int) -> tuple[float, float, object]:
+    t0 = time.perf_counter()
+    res = check_bridge(d)
+    first = time.perf_counter() - t0
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        res = check_bridge(d)
+        times.append(time.perf_counter() - t0)
+    return first, statistics.median(times), res
+
+
+def bench_en(repeat: int) -> None:
+    first, warm, res = _timed(EN_40, repeat)
+    dyn = res.dynamic
+    n = sum(len(r.speeds) for t in dyn.trains for r in t.runs)
+    print(f"EN 1991-2 check, 40 m bridge x HSLM-A1..A10 x forces+masses: first call {first:.3f} s,"
+          f" warm median {warm:.3f} s (target <= 3 s) -> {'OK' if warm <= 3.0 else 'OVER'}")
+    print(f"  {n} passages ({len(dyn.envelope_speeds)} grid speeds x {len(dyn.trains)} trains x"
+          f" {len(dyn.models)} models + peak refinement), {dyn.n_modes} modes; speed resolution"
+          f" at the peaks {dyn.refine_step * 3.6:g} km/h; solver DAF accuracy ~1e-4 (solver docs)")
+    for model in ("force", "mass"):
+        d = {**EN_40, "analysis": {**EN_40["analysis"], "models": [model]}}
+        _, w, r = _timed(d, 1)
+        g = r.dynamic.acceleration
+        print(f"  {model:<5} only: warm {w:.3f} s; peak {g.value:.4f} m/s^2 ({g.train},"
+              f" {g.speed * 3.6:.1f} km/h)")
+    for c in res.checks:
+        print(f"  {c.status:<4} {c.name}: {c.value if c.value is None else round(c.value, 4)}")
+
 
 def main() -> None:
+    repeat = 1 if "--quick" in sys.argv else 3
     inp = load_input(default_example())
     t0 = time.perf_counter()
     res = check_bridge(inp)
     first = time.perf_counter() - t0
     times = []
-    for _ in range(3):
+    for _ in range(repeat):
         t0 = time.perf_counter()
         res = check_bridge(inp)
         times.append(time.perf_counter() - t0)
@@ -34,6 +81,7 @@ def main() -> None:
           f" confirmation spectrum {res.confirmation.settings.n_speeds} speeds x 2 models")
     for c in res.checks:
         print(f"  {c.status:<4} {c.name}: {c.value if c.value is None else round(c.value, 4)}")
+    bench_en(repeat)
 
 
 if __name__ == "__main__":

@@ -8,9 +8,10 @@ What is run, per train of ``trains:`` (or the real train named by ``train:``) an
 ``analysis.models``:
 
 - speeds from ``line.min_speed`` to ``design_speed_factor`` x ``line.max_speed`` at
-  ``analysis.speed_step`` (default 1 km/h, EN 1991-2 §6.4.6.2 speaks of "sufficiently small
-  steps"), then every local maximum of the acceleration and of the deflection curve is refined by
-  halving the step around the best point until the step is at most REFINE_STEP (0.1 km/h);
+  ``analysis.speed_step`` (default 1 km/h), then the local maxima of the acceleration and of the
+  deflection curve (up to MAX_REFINED_PEAKS per curve, those reaching REFINE_ABOVE of its
+  maximum) are refined by halving the step around the best point until the step is at most
+  REFINE_STEP (0.1 km/h);
 - the solver (:mod:`solver`) with the modes the acceleration rule asks for (max(30 Hz, 1.5 f_1),
   at least 3: :func:`calc.en1991.modes_for_acceleration`); moving forces with the damping of
   ``DampingInfo.zeta_force`` (Table 6.6 plus Eq. 6.13 for L < 30 m when damping is 'en1991-2'),
@@ -59,6 +60,7 @@ from calc.static import static_max_axles
 __all__ = [
     "HSLM_A_SET",
     "MAX_REFINED_PEAKS",
+    "REFINE_ABOVE",
     "REFINE_STEP",
     "DynamicStage",
     "design_effects",
@@ -74,9 +76,13 @@ __all__ = [
 
 REFINE_STEP = 0.1 / 3.6
 """Finest speed step of the peak refinement [m/s] (0.1 km/h)."""
-MAX_REFINED_PEAKS = 8
+MAX_REFINED_PEAKS = 4
 """Local maxima refined per curve (the highest ones): the refinement costs 2 runs per peak and
 halving level; lower side peaks of a noisy acceleration curve cannot govern."""
+REFINE_ABOVE = 0.5
+"""Only local maxima at least this fraction of the curve's largest value are refined (a lower
+peak, even refined, cannot become the curve's maximum: between grid points at 1 km/h a peak rises
+by a few per cent at most)."""
 HSLM_A_SET = "HSLM-A"
 """Name in ``trains:`` that expands to HSLM-A1 ... HSLM-A10."""
 SAME_PEAK = 0.1
@@ -152,13 +158,17 @@ def speed_grid(v_lo: float, v_hi: float, step: float) -> np.ndarray:
     return g
 
 
-def local_maxima(values: np.ndarray, limit: int = MAX_REFINED_PEAKS) -> list[int]:
-    """Indices of interior local maxima (>= both neighbours, > one), the highest ``limit`` first."""
+def local_maxima(
+    values: np.ndarray, limit: int = MAX_REFINED_PEAKS, above: float = 0.0
+) -> list[int]:
+    """Indices of interior local maxima (>= both neighbours, > one) not below ``above`` x the
+    largest value, the highest ``limit`` first."""
     a = np.asarray(values, dtype=float)
     if a.size < 3:
         return []
     mid = a[1:-1]
     idx = np.flatnonzero((mid >= a[:-2]) & (mid >= a[2:]) & ((mid > a[:-2]) | (mid > a[2:]))) + 1
+    idx = idx[a[idx] >= above * a.max()]
     order = idx[np.argsort(-a[idx], kind="stable")]
     return [int(i) for i in order[:limit]]
 
@@ -193,7 +203,8 @@ def refine_peaks(
     v_hi: float,
     finest: float = REFINE_STEP,
 ) -> tuple[_Samples, list[float]]:
-    """Refine every local maximum of the acceleration and deflection curves of ``base``.
+    """Refine the local maxima of the acceleration and deflection curves of ``base`` (the
+    MAX_REFINED_PEAKS highest of each curve that reach REFINE_ABOVE x its maximum).
 
     Around each peak the best point c is kept and c -/+ h evaluated, h = step/2, step/4, ...,
     the last level being the first with h <= finest. One batched evaluation per level for all
@@ -202,7 +213,9 @@ def refine_peaks(
     centres: list[tuple[str, float]] = []
     for curve in ("acc", "w"):
         vals = getattr(base, curve)
-        centres += [(curve, float(base.speeds[i])) for i in local_maxima(vals)]
+        centres += [
+            (curve, float(base.speeds[i])) for i in local_maxima(vals, above=REFINE_ABOVE)
+        ]
     samples = base
     h = 0.5 * step
     while centres and step > finest:
