@@ -254,6 +254,21 @@ def canonical_dump(inp: BridgeInput) -> dict[str, Any]:
         for key in _NEW_TRAIN_KEYS:
             if key in tr and tr[key] is None:
                 del tr[key]
+    # the EN 1991-2 dynamic-check fields at their defaults are dropped too, so that the hash of
+    # an input written before they existed is unchanged
+    defaults = {
+        ("bridge", "classification_factor"): 1.0,
+        ("bridge", "track_maintenance"): "standard",
+        ("bridge", "determinant_length"): None,
+        ("analysis", "models"): ["force", "mass"],
+        ("analysis", "speed_step"): 1.0 / 3.6,
+    }
+    for (section, key), default in defaults.items():
+        sec = data.get(section)
+        if isinstance(sec, dict) and key in sec and sec[key] == default:
+            del sec[key]
+    if data.get("trains") is None:
+        data.pop("trains", None)
     return data
 
 
