@@ -176,6 +176,11 @@ def test_canonical_hash_of_the_paper_form_is_unchanged():
     data = parse_yaml(open("examples/default.yaml", encoding="utf-8").read())
     inp = validate_input(data)
     old = inp.model_dump(mode="json")
+    old.pop("trains")  # the EN 1991-2 fields (issue 11) did not exist either
+    for section, key in (("bridge", "classification_factor"), ("bridge", "track_maintenance"),
+                         ("bridge", "determinant_length"), ("analysis", "models"),
+                         ("analysis", "speed_step")):
+        del old[section][key]
     old["train"] = {
         "n_axles": 15,
         "spacing": 13.14,
