@@ -376,3 +376,33 @@ def test_cli_csv_without_trains_fails_and_writes_nothing(tmp_path, capsys):
     err = capsys.readouterr().err
     assert rc != 0 and not out.exists()
     assert len(err.strip().splitlines()) == 1 and "--csv" in err and "Traceback" not in err
+
+
+def test_train_naming_a_real_train_runs_the_en_check():
+    d = bridge_40(line={"min_speed": "190 km/h", "max_speed": "180 km/h"})
+    del d["trains"]
+    d["train"] = {"name": "HSLM-A4"}
+    res = check_bridge(d)
+    assert [t.name for t in res.dynamic.trains] == ["HSLM-A4"]
+
+
+# -- note ----------------------------------------------------------------------------------------
+
+
+def test_note_has_the_dynamic_section():
+    from calc.report.render import render_html
+
+    res = check_bridge(bridge_40(trains=["HSLM-A1", "HSLM-A9"]))
+    html = render_html(res)
+    for text in (
+        "EN 1991-2 dynamic check over trains",
+        "W/W<sub>stat</sub> (paper's DAF)",
+        "Fig. 6.9",
+        "Annex F",
+        "φ'<sub>dyn</sub> against Φ",
+        "HSLM-A9",
+        "this tool",
+        "ballasted",
+    ):
+        assert text in html, text
+    assert html.count("data:image/svg+xml") >= 3  # two envelopes and the time history
