@@ -93,6 +93,15 @@ def _train_rows(res: CheckResult) -> list[dict[str, str]]:
     return out
 
 
+def _train_facts(res: CheckResult) -> list[dict[str, Any]]:
+    """One row per train: the model-independent facts (static deflection, resonance, DER/LIR)."""
+    rows = _train_rows(res)
+    seen: dict[str, dict[str, Any]] = {}
+    for r in rows:
+        seen.setdefault(r["train"], r)
+    return list(seen.values())
+
+
 def _resonance_rows(res: CheckResult) -> list[dict[str, str]]:
     d = res.dynamic
     assert d is not None
@@ -175,6 +184,7 @@ def dynamic_context(res: CheckResult) -> dict[str, Any] | None:
     return {
         "inputs": _inputs(res),
         "trains": _train_rows(res),
+        "train_facts": _train_facts(res),
         "resonances": _resonance_rows(res),
         "design": _design_rows(res),
         "figures": figures,
