@@ -171,9 +171,12 @@ class Case:
     """(K_s [N/m], c_s [N s/m]) for the solver: floats for the paper's train, per-axle arrays
     for an axle list with per-axle values; K_s None for unsprung masses."""
 
+    base_dir: Path | None = None
+    """Directory of the input file (relative axle files are read from it); None for a mapping."""
+
     def train_axles(self) -> trains.Train:
         """The resolved train (resolved from the input when the Case was built by hand)."""
-        return self.train if self.train is not None else resolve(self.input)
+        return self.train if self.train is not None else resolve(self.input, self.base_dir)
 
     def solver_options(self) -> dict[str, Any]:
         """Keywords common to every solver call: ``workers=`` only when given."""
@@ -234,7 +237,7 @@ DOMINANT_MIN_RELATIVE = 0.4
 lobe of a stronger neighbour."""
 SIDE_LOBE = 2.0
 """A weaker peak within SIDE_LOBE x lambda / L_t (relative) of a stronger one is its side lobe."""
-MIN_CYCLES = 4.0
+MIN_CYCLES = 3.0
 """Resonance wavelengths are searched up to the train length / MIN_CYCLES (a periodic build-up
 needs a few cycles), and at least up to the longest axle gap."""
 
@@ -539,6 +542,7 @@ def build_case(
         train=train,
         train_file_sha256=file_sha,
         suspension=suspension,
+        base_dir=base_dir,
     )
     refuse_if_too_large(case)
     return case
