@@ -113,7 +113,8 @@ def expand_trains(inp: BridgeInput, base_dir: str | Path | None = None) -> list[
 
     ``trains:`` items: a library name (``HSLM-A`` expands to HSLM-A1 ... A10) or a train in any
     form of ``train:``. Without ``trains:``, a ``train:`` that names a real train (not the paper's
-    equal masses) is the one train. Empty list: no dynamic check over trains. Raises InputError
+    form) is the one train (:func:`run_dynamic` also skips a ``train:`` of equal masses at equal
+    spacing given as an axle list, which the paper's closed form and range sweep already cover). Empty list: no dynamic check over trains. Raises InputError
     naming the item (``trains[i]``) for an unknown name, bad train data or a duplicate name.
     """
     bd = None if base_dir is None else Path(base_dir)
@@ -467,12 +468,18 @@ def _base_dir(case: Case) -> Path | None:
 def run_dynamic(case: Case, cf: ClosedForm, progress: Progress | None = None) -> DynamicStage:
     """The stage: expand the trains, run every train x model over the speed range, envelopes.
 
-    Raises InputError when trains are named without line.max_speed (no speed range to check).
+    Raises InputError when ``trains:`` is given without line.max_speed (no speed range to check);
+    a real train given as ``train:`` alone without line.max_speed gets no EN check (None).
     """
+    if case.input.trains is None and case.solver.uniform:
+        # the paper's train (in any form: equal masses at equal spacing) runs as today
+        return DynamicStage(None, tuple(dynamic_advisories(case, cf, 0)))
     trains_in = expand_trains(case.input, _base_dir(case))
     adv = dynamic_advisories(case, cf, len(trains_in))
     if not trains_in:
         return DynamicStage(None, tuple(adv))
+    if case.speed_range is None and case.input.trains is None:
+        return DynamicStage(None, tuple(adv))  # a real train: alone, no speed range: no EN check
     if case.speed_range is None:
         raise InputError(
             f"{case.source}: trains: the dynamic check needs line.max_speed (the checked speed"
