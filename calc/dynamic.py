@@ -40,7 +40,7 @@ import numpy as np
 from calc import en1991, lm71
 from calc import signature as sg
 from calc import trains as lib
-from calc.case import Case, acceleration_limit
+from calc.case import MAX_WORK, SECONDS_PER_UNIT, STEP_COST, Case, acceleration_limit
 from calc.closed_form import ClosedForm
 from calc.equations import ms_to_kmh
 from calc.inputs import InputError
@@ -65,10 +65,12 @@ __all__ = [
     "DynamicStage",
     "design_effects",
     "dynamic_advisories",
+    "estimate_work",
     "expand_trains",
     "governing_history",
     "local_maxima",
     "refine_peaks",
+    "refuse_if_too_large",
     "run_dynamic",
     "run_train",
     "speed_grid",
@@ -461,6 +463,43 @@ class DynamicStage:
     advisories: tuple[Advisory, ...]
 
 
+def estimate_work(case: Case, trains_in: list[lib.Train], grid: np.ndarray) -> float:
+    """Estimated work of the stage's grid runs [microseconds of one core], by the cost model of
+    :data:`calc.case.STEP_COST` (c0 + c1 n + c2 m^2 per RK4 step, m the mean axles on the span;
+    fitted to an older solver, so an overestimate today: 55 s estimated for the 17.5 s of the
+    40 m HSLM-A moving-mass runs). Moving forces are solved exactly and cost c0 + c1 n per step."""
+    import solver
+
+    b, an = case.input.bridge, case.input.analysis
+    c0, c1, c2 = STEP_COST
+    n = case.range_modes
+    total = 0.0
+    for tr in trains_in:
+        for model in an.models:
+            e = solver.estimate_work(
+                b.EI, b.mass_per_length, b.span, tr.positions, grid, n, model=model,
+                axle_masses=tr.masses,
+            )
+            m = e.axle_steps / max(1, e.steps)
+            total += e.steps * (c0 + c1 * n + (c2 * m * m if model == "mass" else 0.0))
+    return total
+
+
+def refuse_if_too_large(case: Case, trains_in: list[lib.Train], grid: np.ndarray) -> None:
+    """InputError (one line, naming the inputs to change) when the runs would exceed MAX_WORK."""
+    work = estimate_work(case, trains_in, grid)
+    if work > MAX_WORK:
+        an = case.input.analysis
+        raise InputError(
+            f"{case.source}: the EN 1991-2 dynamic check would take about"
+            f" {work * SECONDS_PER_UNIT / 60:.3g} min ({len(trains_in)} trains x"
+            f" {len(an.models)} models x {grid.size} speeds), above the cap of"
+            f" {MAX_WORK * SECONDS_PER_UNIT / 60:.0f} min: name fewer trains:, raise"
+            f" analysis.speed_step (= {3.6 * an.speed_step:g} km/h), narrow the speed range or run"
+            " one of analysis.models"
+        )
+
+
 def _base_dir(case: Case) -> Path | None:
     return None if case.source.startswith("<") else Path(case.source).parent
 
@@ -490,6 +529,7 @@ def run_dynamic(case: Case, cf: ClosedForm, progress: Progress | None = None) ->
     b, an = inp.bridge, inp.analysis
     v_lo, v_hi = case.speed_range
     grid = speed_grid(v_lo, v_hi, an.speed_step)
+    refuse_if_too_large(case, trains_in, grid)
     n_jobs = len(trains_in) * len(an.models)
     out: list[DynamicTrain] = []
     bases: list[tuple[TrainRun, Any]] = []

@@ -587,6 +587,22 @@ class BridgeInput(_Section):
     analysis: Analysis = Field(default_factory=Analysis)
     report: Report = Field(default_factory=Report)
 
+    @field_validator("trains")
+    @classmethod
+    def _known_names(cls, v: list[Any] | None) -> list[Any] | None:
+        if v is None:
+            return v
+        from calc.trains import UnknownTrainError, get
+
+        for i, item in enumerate(v):
+            key = "".join(ch for ch in item if ch not in " _-").lower() if isinstance(item, str) else ""
+            if isinstance(item, str) and key != "hslma":  # 'HSLM-A' = HSLM-A1 ... A10
+                try:
+                    get(item)
+                except UnknownTrainError as e:
+                    raise ValueError(f"item {i}: {e}") from None
+        return v
+
 
 # ---------------------------------------------------------------------------------------------
 # Results

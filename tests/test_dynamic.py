@@ -199,7 +199,7 @@ def test_trains_expansion_and_names():
     ("trains", "match"),
     [
         (["HSLM-A3", "HSLM-A"], r"trains\[1\]: HSLM-A3 is already in the list"),
-        (["HSLM-A1", "NoSuchTrain"], r"trains\[1\]"),
+        (["HSLM-A1", "NoSuchTrain"], r"trains: item 1: unknown train 'NoSuchTrain'"),
     ],
 )
 def test_bad_trains_are_one_line_input_errors(trains, match):
@@ -406,3 +406,11 @@ def test_note_has_the_dynamic_section():
     ):
         assert text in html, text
     assert html.count("data:image/svg+xml") >= 3  # two envelopes and the time history
+
+
+def test_too_much_work_is_refused_in_one_line():
+    # 10 HSLM-A x 2 models at 0.1 km/h over 144-360 km/h: ~10 x the validation case, about 9 min
+    d = bridge_40(analysis={"models": ["force", "mass"], "speed_step": "0.1 km/h"})
+    with pytest.raises(InputError, match="speed_step") as exc:
+        check_bridge(d)
+    assert "\n" not in str(exc.value) and "cap" in str(exc.value)
