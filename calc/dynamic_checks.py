@@ -133,7 +133,10 @@ def dynamic_factor(ctx: CheckContext) -> Check | None:
         note=note,
         train=m.train,
         model=m.model,
-        speed=dyn.phi_dyn.speed if dyn.phi_dyn.train == m.train else None,
+        speed=next(
+            r.w_peak_speed for t in dyn.trains if t.name == m.train for r in t.runs
+            if r.model == m.model
+        ),
     )
 
 
