@@ -466,7 +466,7 @@ class DynamicStage:
 def estimate_work(case: Case, trains_in: list[lib.Train], grid: np.ndarray) -> float:
     """Estimated work of the stage's grid runs [microseconds of one core], by the cost model of
     :data:`calc.case.STEP_COST` (c0 + c1 n + c2 m^2 per RK4 step, m the mean axles on the span;
-    fitted to an older solver, so an overestimate today: 55 s estimated for the 17.5 s of the
+    fitted to an older solver, so an overestimate today: 55 s estimated for the 5.8 s of the
     40 m HSLM-A moving-mass runs). Moving forces are solved exactly and cost c0 + c1 n per step."""
     import solver
 
