@@ -7,72 +7,37 @@ hash salt, no date, text kept as text). Units: metres and newtons in, kN in the 
 
 from __future__ import annotations
 
-import io
 from collections.abc import Sequence
 
-FIG_WIDTH_IN = 6.3
-"""Printed width of the figures [in] (as calc.report.plots)."""
-
-_RC = {
-    "svg.hashsalt": "bridge-check",
-    "svg.fonttype": "none",
-    "mathtext.fontset": "dejavusans",
-    "font.family": "DejaVu Sans",
-    "font.size": 8.0,
-    "axes.titlesize": 8.5,
-    "axes.labelsize": 8.0,
-    "legend.fontsize": 7.0,
-    "xtick.labelsize": 7.0,
-    "ytick.labelsize": 7.0,
-    "lines.linewidth": 1.0,
-    "axes.linewidth": 0.6,
-    "grid.linewidth": 0.4,
-    "grid.alpha": 0.5,
-}
-"""The note's figure style (the same values as calc.report.plots)."""
+from calc.report.plots import _locked, _to_svg, new_figure
 
 __all__ = ["axle_diagram_svg", "train_spectrum_svg"]
 
 
-def _figure(height_in: float):
-    from matplotlib.backends.backend_svg import FigureCanvasSVG
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(FIG_WIDTH_IN, height_in))
-    FigureCanvasSVG(fig)
-    return fig
-
-
-def _svg(fig) -> str:
-    buf = io.StringIO()
-    fig.savefig(buf, format="svg", metadata={"Date": None}, bbox_inches=None)
-    return buf.getvalue()
-
-
+@_locked
 def axle_diagram_svg(positions: Sequence[float], loads: Sequence[float], name: str) -> str:
     """The train as axles: one stem per axle at its position [m] behind the leading axle, its
     height the axle load [N] (drawn in kN); the direction of travel is to the left."""
-    import matplotlib as mpl
 
     x = [float(v) for v in positions]
     p = [float(v) / 1e3 for v in loads]
-    with mpl.rc_context(_RC):
-        fig = _figure(1.7)
-        ax = fig.add_axes((0.08, 0.27, 0.9, 0.6))
-        ax.vlines(x, 0.0, p, color="#2166ac", lw=0.9)
-        ax.plot(x, p, "v", color="#2166ac", ms=3.0, ls="none")
-        ax.axhline(0.0, color="black", lw=0.8)
-        top = max(p) if p else 1.0
-        ax.set_ylim(0.0, 1.25 * top)
-        span_x = (x[-1] - x[0]) if len(x) > 1 else 1.0
-        ax.set_xlim(x[0] - 0.02 * span_x - 0.5, x[-1] + 0.02 * span_x + 0.5)
-        ax.set_xlabel("distance behind the leading axle [m]")
-        ax.set_ylabel("axle load [kN]")
-        ax.set_title(f"{name}: {len(x)} axles, {span_x:.2f} m, travel to the left")
-        ax.grid(True, axis="y")
-        return _svg(fig)
+    fig = new_figure(1.7)
+    ax = fig.add_axes((0.08, 0.27, 0.9, 0.6))
+    ax.vlines(x, 0.0, p, color="#2166ac", lw=0.9)
+    ax.plot(x, p, "v", color="#2166ac", ms=3.0, ls="none")
+    ax.axhline(0.0, color="black", lw=0.8)
+    top = max(p) if p else 1.0
+    ax.set_ylim(0.0, 1.25 * top)
+    span_x = (x[-1] - x[0]) if len(x) > 1 else 1.0
+    ax.set_xlim(x[0] - 0.02 * span_x - 0.5, x[-1] + 0.02 * span_x + 0.5)
+    ax.set_xlabel("distance behind the leading axle [m]")
+    ax.set_ylabel("axle load [kN]")
+    ax.set_title(f"{name}: {len(x)} axles, {span_x:.2f} m, travel to the left")
+    ax.grid(True, axis="y")
+    return _to_svg(fig)
 
 
+@_locked
 def train_spectrum_svg(
     wavelengths: Sequence[float],
     relative: Sequence[float],
@@ -84,26 +49,24 @@ def train_spectrum_svg(
 
     wavelengths, relative, der_factor: the sampled curves; marks: (lambda [m], label) pairs.
     """
-    import matplotlib as mpl
 
-    with mpl.rc_context(_RC):
-        fig = _figure(2.3)
-        ax = fig.add_axes((0.08, 0.18, 0.82, 0.66))
-        ax.plot(wavelengths, relative, color="#2166ac", label="train spectrum S(λ)/ΣP")
-        ax.set_xlabel("wavelength λ = v / f₁ [m]")
-        ax.set_ylabel("S(λ)/ΣP [-]")
-        ax.set_ylim(0.0, 1.05)
-        ax.grid(True)
-        ax2 = ax.twinx()
-        ax2.plot(wavelengths, der_factor, color="#b2182b", ls="--", lw=0.8,
-                 label="DER span factor A(L/λ)")
-        ax2.set_ylabel("A(L/λ) [-]")
-        ax2.set_ylim(bottom=0.0)
-        for lam, label in marks:
-            ax.axvline(lam, color="#4d4d4d", ls=":", lw=0.8)
-            ax.text(lam, 1.02, f" {label}", rotation=90, va="top", ha="left", fontsize=6.5)
-        h1, l1 = ax.get_legend_handles_labels()
-        h2, l2 = ax2.get_legend_handles_labels()
-        ax.legend(h1 + h2, l1 + l2, loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=2,
-                  frameon=False)
-        return _svg(fig)
+    fig = new_figure(2.3)
+    ax = fig.add_axes((0.08, 0.18, 0.82, 0.66))
+    ax.plot(wavelengths, relative, color="#2166ac", label="train spectrum S(λ)/ΣP")
+    ax.set_xlabel("wavelength λ = v / f₁ [m]")
+    ax.set_ylabel("S(λ)/ΣP [-]")
+    ax.set_ylim(0.0, 1.05)
+    ax.grid(True)
+    ax2 = ax.twinx()
+    ax2.plot(
+        wavelengths, der_factor, color="#b2182b", ls="--", lw=0.8, label="DER span factor A(L/λ)"
+    )
+    ax2.set_ylabel("A(L/λ) [-]")
+    ax2.set_ylim(bottom=0.0)
+    for lam, label in marks:
+        ax.axvline(lam, color="#4d4d4d", ls=":", lw=0.8)
+        ax.text(lam, 1.02, f" {label}", rotation=90, va="top", ha="left", fontsize=6.5)
+    h1, l1 = ax.get_legend_handles_labels()
+    h2, l2 = ax2.get_legend_handles_labels()
+    ax.legend(h1 + h2, l1 + l2, loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=2, frameon=False)
+    return _to_svg(fig)

@@ -102,6 +102,19 @@ def _figure(height_in: float, margins_in: tuple[float, float, float, float], **g
     return fig
 
 
+def new_figure(height_in: float):
+    """A bare figure FIG_WIDTH_IN x height_in with its own SVG canvas (the caller places axes).
+
+    Call it, and draw, only inside a function decorated with :func:`_locked`.
+    """
+    from matplotlib.backends.backend_svg import FigureCanvasSVG
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(FIG_WIDTH_IN, height_in))
+    FigureCanvasSVG(fig)
+    return fig
+
+
 def _to_svg(fig) -> str:
     buf = io.StringIO()
     fig.savefig(buf, format="svg", metadata=_SVG_METADATA, bbox_inches=None)
