@@ -4,6 +4,13 @@
 with pint; a string of the wrong dimension is an error naming the expected one. pint is imported
 only when a string with a unit is met, so ``import calc`` stays light.
 
+Speed: building pint's default registry costs about 0.3 s of a cold run, so a string that is one
+number and one unit of :data:`FAST_UNITS` of the expected dimension is converted with that
+table's factor (the SI definitions of the units; the product ``number * factor`` is the one pint
+forms, and ``tests/test_speed_units.py`` checks every entry against pint bit for bit). Anything
+else, including every string that is an error, goes through pint as before, so the messages are
+pint's.
+
 Also accepted: the spellings engineers write, ``kNm^2`` (kN*m^2), ``kN·m²``, ``MNm²``; any real
 number type (numpy scalars); a pint ``Quantity`` object from any registry. Refused: ``ton`` and
 ``tons``, which pint reads as the US short ton (907.18474 kg): the metric tonne is ``t``.
@@ -72,6 +79,59 @@ DIMENSIONS: dict[str, tuple[str, str, str]] = {
 }
 
 
+FAST_UNITS: dict[str, tuple[str, float]] = {
+    # unit as written after normalise_unit_text -> (kind, factor to the SI unit of that kind).
+    # Factors are the SI prefixes and definitions (BIPM SI Brochure, 9th ed., 2019: tonne
+    # 1 t = 1000 kg, Table 8; hour 1 h = 3600 s, Table 8; prefixes, Table 7).
+    "m": ("length", 1.0),
+    "mm": ("length", 1e-3),
+    "cm": ("length", 1e-2),
+    "km": ("length", 1e3),
+    "kg": ("mass", 1.0),
+    "g": ("mass", 1e-3),
+    "t": ("mass", 1e3),
+    "m/s": ("speed", 1.0),
+    "km/h": ("speed", 1000.0 / 3600.0),
+    "N*m^2": ("flexural_rigidity", 1.0),
+    "kN*m^2": ("flexural_rigidity", 1e3),
+    "MN*m^2": ("flexural_rigidity", 1e6),
+    "GN*m^2": ("flexural_rigidity", 1e9),
+    "kg/m": ("mass_per_length", 1.0),
+    "t/m": ("mass_per_length", 1e3),
+    "N": ("force", 1.0),
+    "kN": ("force", 1e3),
+    "MN": ("force", 1e6),
+    "N/m": ("stiffness", 1.0),
+    "kN/m": ("stiffness", 1e3),
+    "MN/m": ("stiffness", 1e6),
+    "N/mm": ("stiffness", 1e3),
+    "kN/mm": ("stiffness", 1e6),
+    "N*s/m": ("damping_coefficient", 1.0),
+    "kN*s/m": ("damping_coefficient", 1e3),
+    "m/s^2": ("acceleration", 1.0),
+}
+"""Units converted without pint: each maps to its kind (a key of DIMENSIONS) and SI factor."""
+
+_FAST = re.compile(rf"({_NUM})\s*([A-Za-z]+(?:\s*[*/]\s*[A-Za-z]+)*(?:\^2)?)")
+_SPACED_OP = re.compile(r"\s*([*/])\s*")
+_MAX_EXACT_DIGITS = 15  # an integer literal of more digits: exact in pint, rounded in a float
+
+
+def _fast_si(text: str, kind: str) -> float | None:
+    """SI value of ``text`` (normalised, stripped) by :data:`FAST_UNITS`, or None for pint."""
+    m = _FAST.fullmatch(text)
+    if m is None:
+        return None
+    num, unit = m.group(1), _SPACED_OP.sub(r"\1", m.group(2))
+    entry = FAST_UNITS.get(unit)
+    if entry is None or entry[0] != kind:
+        return None
+    if num.lstrip("+-").isdigit() and len(num.lstrip("+-")) > _MAX_EXACT_DIGITS:
+        return None
+    si = float(num) * entry[1]
+    return si if math.isfinite(si) else None
+
+
 def _from_quantity(q: Any, value: Any, kind: str) -> float:
     """SI float of a pint Quantity (of any registry), checked against the dimension of kind."""
     try:
@@ -137,6 +197,9 @@ def to_si(value: Any, kind: str) -> float:
             f"{shown(value)}: 'ton' is ambiguous (pint reads the US short ton, 907.2 kg);"
             " write 't' for the metric tonne (1000 kg)"
         )
+    fast = _fast_si(text, kind)
+    if fast is not None:
+        return fast
     ureg = _registry()
     try:
         q = ureg.Quantity(text)
