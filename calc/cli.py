@@ -385,6 +385,15 @@ def _silence_stdout() -> None:
         pass
 
 
+def _prewarm(src: Path) -> Any:
+    """A started :class:`calc.report.prewarm.Prewarm` of the note of ``src`` (None if unavailable)."""
+    try:
+        from calc.report.prewarm import Prewarm
+    except ImportError:  # the note reports the missing dependency itself
+        return None
+    return Prewarm.start(src)
+
+
 def _run_check(argv: list[str]) -> int:
     args = _main_parser().parse_args(argv)
     from calc.api import check_bridge
@@ -399,12 +408,16 @@ def _run_check(argv: list[str]) -> int:
     except OutputPathError as exc:
         return _fail(str(exc))
     mode = "off" if args.quiet else "on" if args.progress else "off" if args.json else "auto"
+    warm = _prewarm(src) if targets else None  # the note's imports and formulas, during the sweep
     try:
         res = check_bridge(
             src, confirm=False if args.no_confirm else None, progress=_progress_printer(mode)
         )
     except InputError as exc:
         return _fail(str(exc))
+    finally:
+        if warm is not None:
+            warm.finish()
     try:
         _print_result(res, args.json)
     except OSError as exc:  # e.g. a full disk behind a redirected stdout

@@ -108,12 +108,23 @@ def _to_svg(fig) -> str:
     return buf.getvalue()
 
 
-@_locked
 def train_position_svg(span: float, positions: Sequence[float], spacing: float) -> str:
     """Static train position that gives k: beam, supports and one arrow per axle on the span.
 
     span: l [m]; positions: axle positions x [m] measured from the left support; spacing: l_m [m].
+    The figure depends on the closed form only, so it is kept per process (the last
+    :data:`TRAIN_FIGURE_CACHE` arguments; :mod:`calc.report.prewarm` draws it during the sweep).
     """
+    return _train_position_svg(float(span), tuple(float(x) for x in positions), float(spacing))
+
+
+TRAIN_FIGURE_CACHE = 16
+"""Static train-position figures kept per process (a note has one)."""
+
+
+@functools.lru_cache(maxsize=TRAIN_FIGURE_CACHE)
+@_locked
+def _train_position_svg(span: float, positions: tuple[float, ...], spacing: float) -> str:
     height = 1.45
     fig = _figure(height, (0.01 * FIG_WIDTH_IN, 0.01 * FIG_WIDTH_IN, 0.01 * height, 0.01 * height))
     ax = fig.add_subplot()

@@ -1,0 +1,109 @@
+"""Preparing a note in a background thread while the numerical confirmation runs.
+
+The solver's kernels release the GIL, so while the confirmation sweep runs the interpreter is
+free for Python work that the note needs anyway and that depends on the closed form only:
+
+1. importing Jinja2 (and compiling the note template), matplotlib, ziamath and WeasyPrint;
+2. typesetting the formulas of the closed-form working (:func:`calc.report.maths.typeset`
+   keeps them) and drawing the figure of the static train position
+   (:func:`calc.report.plots.train_position_svg` keeps it);
+3. a first, tiny WeasyPrint document, which loads the fonts and HarfBuzz once.
+
+The closed form comes from ``check_bridge(source, confirm=False)`` (milliseconds). Nothing is
+written and nothing is printed; any error is swallowed, because the note itself repeats every
+step and reports what goes wrong. The note is the same with or without a prewarm: the caches
+hold pure functions of their arguments (``tests/test_speed_prewarm.py`` compares the HTML).
+
+Use::
+
+    warm = Prewarm.start(source)   # before check_bridge(source, ...)
+    res = check_bridge(source)
+    warm.finish()                  # before render_html / write_note
+"""
+
+from __future__ import annotations
+
+import threading
+from pathlib import Path
+from typing import Any
+
+__all__ = ["Prewarm"]
+
+_WARMUP_HTML = (
+    "<!DOCTYPE html><html><head><style>@page{size:A4;margin:20mm}"
+    "body{font-family:'DejaVu Sans',sans-serif;font-size:10.5pt}</style></head>"
+    "<body><p>bridge-check <b>note</b> <i>v</i> \u2013 \u03b1 = 0.9</p>"
+    "<table><tr><td>1</td><td>2</td></tr></table>{img}</body></html>"
+)
+
+
+class Prewarm:
+    """A background thread that prepares the note of ``source`` (see the module docstring).
+
+    source: what :func:`calc.check_bridge` is given (a path, a mapping or a BridgeInput).
+    """
+
+    def __init__(self, source: str | Path | Any) -> None:
+        self._source = source
+        self._stop = threading.Event()
+        self.done: list[str] = []
+        """The stages completed, in order (for tests and benchmarks)."""
+        self._thread = threading.Thread(target=self._run, name="note-prewarm", daemon=True)
+
+    @classmethod
+    def start(cls, source: str | Path | Any) -> Prewarm:
+        """A started prewarm of the note of ``source``."""
+        warm = cls(source)
+        warm._thread.start()
+        return warm
+
+    STAGES = ("imports", "closed form", "weasyprint")
+    """The stages, in the order they run."""
+
+    def finish(self, *, wait_all: bool = False) -> None:
+        """Wait for the thread: let the stage under way end and skip the ones not begun
+        (``wait_all``: run them all)."""
+        if not wait_all:
+            self._stop.set()
+        self._thread.join()
+
+    def _run(self) -> None:
+        try:
+            stages = (self._imports, self._closed_form, self._weasyprint)
+            for name, stage in zip(self.STAGES, stages, strict=True):
+                if self._stop.is_set():
+                    return
+                stage()
+                self.done.append(name)
+        except BaseException:  # noqa: BLE001 - an optimisation only: the note redoes every step
+            return
+
+    def _imports(self) -> None:
+        import matplotlib.backends.backend_svg  # noqa: F401
+        import matplotlib.figure  # noqa: F401
+        import weasyprint  # noqa: F401
+        import ziamath  # noqa: F401
+        import ziamath.tex  # noqa: F401
+
+        from calc.report import context, render  # noqa: F401
+
+        render._environment().get_template(render.NOTE_TEMPLATE)
+
+    def _closed_form(self) -> None:
+        from calc.api import check_bridge
+        from calc.report import context, plots
+
+        res = check_bridge(self._source, confirm=False)
+        for ws in res.working:
+            if self._stop.is_set():
+                return
+            context._step(ws)
+        b, t = res.input.bridge, res.input.train
+        plots.train_position_svg(b.span, list(res.k_positions), t.spacing)
+
+    def _weasyprint(self) -> None:
+        from calc.report import maths, render
+
+        img = maths.typeset(r"\alpha = \frac{1}{1 + k\beta}")
+        html = _WARMUP_HTML.replace("{img}", f'<img src="{img.data_uri}" alt="">')
+        render.render_pdf(html)

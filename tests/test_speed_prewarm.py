@@ -1,0 +1,74 @@
+"""The note prepared by calc.report.prewarm during the sweep is the note of the sequential path."""
+
+from __future__ import annotations
+
+import pytest
+
+from calc import check_bridge
+from calc.report import maths, plots, render_html
+from calc.report.prewarm import Prewarm
+
+
+@pytest.fixture
+def fixed_date(monkeypatch):
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", "1700000000")
+
+
+def _clear_caches() -> None:
+    maths._typeset.cache_clear()
+    plots._train_position_svg.cache_clear()
+
+
+def test_prewarm_serves_the_formulas_and_changes_nothing(repo, fixed_date):
+    src = repo / "examples" / "default.yaml"
+    res = check_bridge(src)
+    _clear_caches()
+    sequential = render_html(res)
+
+    _clear_caches()
+    warm = Prewarm.start(src)
+    warm.finish(wait_all=True)
+    assert warm.done == list(Prewarm.STAGES)
+    typeset_misses = maths._typeset.cache_info().misses
+    figure_misses = plots._train_position_svg.cache_info().misses
+    assert typeset_misses >= len(res.working) and figure_misses == 1
+    prewarmed = render_html(res)
+    # every formula and the train figure came from the prewarm: no new typesetting
+    assert maths._typeset.cache_info().misses == typeset_misses
+    assert plots._train_position_svg.cache_info().misses == figure_misses
+    assert prewarmed == sequential
+
+
+def test_prewarm_of_bad_input_is_silent(tmp_path, capsys):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("bridge: {span: 25 kg}\n")
+    warm = Prewarm.start(bad)
+    warm.finish(wait_all=True)
+    assert warm.done == ["imports"]
+    out = capsys.readouterr()
+    assert out.out == "" and out.err == ""
+
+
+def test_cli_note_equals_sequential_render(run_cli, repo, tmp_path, fixed_date, monkeypatch):
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", "1700000000")
+    r = run_cli(
+        [str(repo / "examples" / "default.yaml"), "-o", "n.pdf", "--html", "n.html"],
+        cwd=tmp_path,
+        timeout=300,
+    )
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "n.pdf").read_bytes().startswith(b"%PDF-")
+    _clear_caches()
+    want = render_html(check_bridge(repo / "examples" / "default.yaml"))
+    assert (tmp_path / "n.html").read_text(encoding="utf-8") == want
+
+
+def test_cli_bad_input_with_note_asked(run_cli, tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("bridge: {span: 25 kg}\ntrain: {n_axles: 3, spacing: 5 m, axle_mass: 17 t}\n")
+    r = run_cli([str(bad), "-o", "n.pdf"], cwd=tmp_path)
+    assert r.returncode == 2
+    assert len(r.stderr.strip().splitlines()) == 1 and "bridge.span" in r.stderr
+    assert "Traceback" not in r.stderr
+    assert not (tmp_path / "n.pdf").exists()
+    assert list(tmp_path.iterdir()) == [bad]
