@@ -6,8 +6,10 @@ free for Python work that the note needs anyway and that depends on the closed f
 1. importing Jinja2 (and compiling the note template), matplotlib, ziamath and WeasyPrint;
 2. typesetting the formulas of the closed-form working (:func:`calc.report.maths.typeset`
    keeps them) and drawing the figure of the static train position
-   (:func:`calc.report.plots.train_position_svg` keeps it);
-3. a first, tiny WeasyPrint document, which loads the fonts and HarfBuzz once.
+   (:func:`calc.report.plots.train_position_svg` keeps it).
+
+Not done: a first, tiny WeasyPrint document (it would load the fonts once) costs 0.17 s of CPU
+and saves 0.06 s of the note's rendering; when the sweep ends during it, the note waits.
 
 The closed form comes from ``check_bridge(source, confirm=False)`` (milliseconds). Nothing is
 written and nothing is printed; any error is swallowed, because the note itself repeats every
@@ -28,13 +30,6 @@ from pathlib import Path
 from typing import Any
 
 __all__ = ["Prewarm"]
-
-_WARMUP_HTML = (
-    "<!DOCTYPE html><html><head><style>@page{size:A4;margin:20mm}"
-    "body{font-family:'DejaVu Sans',sans-serif;font-size:10.5pt}</style></head>"
-    "<body><p>bridge-check <b>note</b> <i>v</i> \u2013 \u03b1 = 0.9</p>"
-    "<table><tr><td>1</td><td>2</td></tr></table>{img}</body></html>"
-)
 
 
 class Prewarm:
@@ -57,7 +52,7 @@ class Prewarm:
         warm._thread.start()
         return warm
 
-    STAGES = ("imports", "closed form", "weasyprint")
+    STAGES = ("imports", "closed form")
     """The stages, in the order they run."""
 
     def finish(self, *, wait_all: bool = False) -> None:
@@ -69,12 +64,12 @@ class Prewarm:
 
     def _run(self) -> None:
         try:
-            stages = (self._imports, self._closed_form, self._weasyprint)
+            stages = (self._imports, self._closed_form)
             for name, stage in zip(self.STAGES, stages, strict=True):
                 if self._stop.is_set():
                     return
-                stage()
-                self.done.append(name)
+                if stage() is not False:
+                    self.done.append(name)
         except BaseException:  # noqa: BLE001 - an optimisation only: the note redoes every step
             return
 
@@ -89,21 +84,15 @@ class Prewarm:
 
         render._environment().get_template(render.NOTE_TEMPLATE)
 
-    def _closed_form(self) -> None:
+    def _closed_form(self) -> bool:
         from calc.api import check_bridge
         from calc.report import context, plots
 
         res = check_bridge(self._source, confirm=False)
         for ws in res.working:
             if self._stop.is_set():
-                return
+                return False  # stopped part-way: not recorded as done
             context._step(ws)
         b, t = res.input.bridge, res.input.train
         plots.train_position_svg(b.span, list(res.k_positions), t.spacing)
-
-    def _weasyprint(self) -> None:
-        from calc.report import maths, render
-
-        img = maths.typeset(r"\alpha = \frac{1}{1 + k\beta}")
-        html = _WARMUP_HTML.replace("{img}", f'<img src="{img.data_uri}" alt="">')
-        render.render_pdf(html)
+        return True
