@@ -16,6 +16,11 @@ and new alternate so that a load change hits both, and CPU times (user + system 
 process; less sensitive to other load than wall time) are printed beside the wall times.
 
 Usage: python benchmarks/bench_report.py [--base REF] [--runs N] [--no-confirm] [--new-only]
+                                        [--cli-only]
+
+``--cli-only`` times the CLI runs only (no stage runs): more repetitions in the same time on a
+shared machine. The stage runs are sequential in one thread; only the CLI overlaps the note's
+preparation with the sweep (:mod:`calc.report.prewarm`), so the CLI column shows that gain.
 
 REF defaults to the merge-base of HEAD with ``main`` (or HEAD~1 when that is HEAD itself).
 """
@@ -118,6 +123,8 @@ def cold_stages(tree: Path, no_confirm: bool, clock: str) -> dict[str, float]:
 
 
 def _fmt(xs: list[float]) -> str:
+    if not xs:
+        return "-"
     return f"{statistics.median(xs):5.2f} [{min(xs):.2f}-{max(xs):.2f}]"
 
 
@@ -127,6 +134,7 @@ def main() -> int:
     ap.add_argument("--runs", type=int, default=3, help="repetitions per tree (median reported)")
     ap.add_argument("--no-confirm", action="store_true", help="closed form only (no sweep)")
     ap.add_argument("--new-only", action="store_true", help="time this tree only")
+    ap.add_argument("--cli-only", action="store_true", help="time the CLI runs only")
     args = ap.parse_args()
 
     trees: dict[str, Path] = {}
@@ -148,7 +156,7 @@ def main() -> int:
         for _ in range(args.runs):
             for name, tree in trees.items():
                 cli[name].append(cold_cli(tree, out_dir, args.no_confirm))
-                for clock in ("wall", "cpu"):
+                for clock in () if args.cli_only else ("wall", "cpu"):
                     stages[name][clock].append(cold_stages(tree, args.no_confirm, clock))
 
     what = f"{EXAMPLE_REL.name}{', --no-confirm' if args.no_confirm else ''}"
@@ -171,17 +179,19 @@ def main() -> int:
             b, n = names
             i = 0 if clock == "wall" else 1
             r_cli = med([c[i] for c in cli[b]]) / med([c[i] for c in cli[n]])
-            r_note = med([r["note"] for r in stages[b][clock]]) / med(
-                [r["note"] for r in stages[n][clock]]
-            )
-            print(
-                f"  speed-up base/new: CLI {r_cli:.2f}x, note (render_html + render_pdf) {r_note:.2f}x"
-            )
+            line = f"  speed-up base/new: CLI {r_cli:.2f}x"
+            if stages[b][clock] and stages[n][clock]:
+                r_note = med([r["note"] for r in stages[b][clock]]) / med(
+                    [r["note"] for r in stages[n][clock]]
+                )
+                line += f", note (render_html + render_pdf) {r_note:.2f}x"
+            print(line)
     new = list(trees)[-1]
     best = min(c[0] for c in cli[new])
+    pdf = f"; PDF {stages[new]['wall'][-1]['pdf_MB']:.2f} MB" if stages[new]["wall"] else ""
     print(
         f"new CLI best wall {best:.2f} s (target <= {TARGET_S:.0f} s: "
-        f"{'met' if best <= TARGET_S else 'NOT met'}); PDF {stages[new]['wall'][-1]['pdf_MB']:.2f} MB"
+        f"{'met' if best <= TARGET_S else 'NOT met'}){pdf}"
     )
     return 0
 
