@@ -269,9 +269,14 @@ def test_cli_parquet_equals_csv(tmp_path):
     assert read_results(tmp_path / "r.csv") == read_results(tmp_path / "r.parquet")
 
 
-def test_check_code_maps_todays_names():
+def test_check_code_is_the_registry_code():
+    from calc.checks import CHECKS
+
     res = check_bridge({**GOOD_DICT, "line": {"max_speed": "300 km/h"}})
-    assert [check_code(c) for c in res.checks] == ["resonance_in_range", "applicability"]
+    codes = [check_code(c) for c in res.checks]
+    registry = [code for code, _ in CHECKS]
+    assert codes[0] == "resonance_in_range" and "applicability" in codes
+    assert codes == [c for c in registry if c in codes]  # registry order, every code known
 
 
 # ---------------------------------------------------------------------------------------------
