@@ -33,6 +33,7 @@ UDL covers all of the span outside the group.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from typing import NamedTuple
@@ -102,6 +103,15 @@ def _int_eta_w(x: np.ndarray, span: float, EI: float) -> np.ndarray:
     return np.where(x <= 0.5 * span, half(x), total - half(span - x))
 
 
+@functools.cache
+def _fit_matrix(degree: int) -> tuple[np.ndarray, np.ndarray]:
+    """Chebyshev nodes t in (-1, 1) and the least-squares fit matrix of a degree-``degree``
+    polynomial through them (coefficients = values @ matrix.T): the same for every piece."""
+    n_samp = 2 * degree + 1
+    t = np.cos(np.pi * (np.arange(n_samp) + 0.5) / n_samp)
+    return t, np.linalg.pinv(np.polynomial.polynomial.polyvander(t, degree))
+
+
 def _maximise(
     effect: Callable[[np.ndarray], np.ndarray], breaks: np.ndarray, degree: int
 ) -> tuple[float, float]:
@@ -111,15 +121,15 @@ def _maximise(
     """
     breaks = np.unique(breaks)
     cands = [breaks]
-    n_samp = 2 * degree + 1
-    t = np.cos(np.pi * (np.arange(n_samp) + 0.5) / n_samp)  # Chebyshev nodes in (-1, 1)
+    t, fit = _fit_matrix(degree)
     width = breaks[-1] - breaks[0]
     npoly = np.polynomial.polynomial
-    for a, b in zip(breaks[:-1], breaks[1:], strict=True):
-        if b - a <= 1e-12 * max(width, 1.0):
-            continue
-        mid, half = 0.5 * (a + b), 0.5 * (b - a)
-        coef = npoly.polyfit(t, effect(mid + half * t), degree)  # exact: effect is this polynomial
+    a, b = breaks[:-1], breaks[1:]
+    keep = b - a > 1e-12 * max(width, 1.0)
+    mids, halves = 0.5 * (a + b)[keep], 0.5 * (b - a)[keep]
+    # every piece sampled in one call; exact fit: the effect is this polynomial on each piece
+    values = effect((mids[:, None] + halves[:, None] * t[None, :]).ravel()).reshape(mids.size, -1)
+    for mid, half, coef in zip(mids, halves, values @ fit.T, strict=True):
         der = npoly.polyder(coef)
         scale = np.max(np.abs(der))
         if scale == 0.0:
