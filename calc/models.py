@@ -12,6 +12,7 @@ from __future__ import annotations
 import datetime
 import math
 import numbers
+from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
 from pydantic import (
@@ -173,6 +174,72 @@ DampingRatio = Annotated[
 ]
 
 
+@dataclass(frozen=True)
+class InputMeta:
+    """How the note echoes one input field: its label, symbol and SI unit, and when it is shown.
+
+    Attached to a field as ``json_schema_extra`` (by :func:`_input`), so the JSON Schema of the
+    input also carries ``label``, ``symbol`` and ``unit``; the note's inputs tables
+    (:mod:`calc.report.context`) are built by walking the fields and reading this.
+
+    label: the quantity in words ("Span"); symbol: as the note shows it, the part after the first
+    ``_`` a subscript ("l_m", "v_max", "ρA"); unit: the SI unit of the value inside the model
+    ("m", "N m^2", "-" for a pure number, "" for words, flags and names).
+    table: the note table that echoes the field: "inputs" (section 3), "en" (the EN 1991-2
+    dynamic check, only when it runs) or None (not echoed on its own).
+    forms: train forms (TRAIN_FORMS) in which the field is echoed; empty: every form.
+    needs: a sibling field that must be given for this one to be echoed.
+    if_none: text echoed when the field is None; None: the row is left out.
+    items: a list of models is echoed as its length and this word ("8 axles").
+    words: an identifier from a fixed set, echoed with its underscores as spaces.
+    """
+
+    label: str
+    unit: str
+    symbol: str = ""
+    table: Literal["inputs", "en"] | None = "inputs"
+    forms: tuple[str, ...] = ()
+    needs: str | None = None
+    if_none: str | None = None
+    items: str | None = None
+    words: bool = False
+
+    def __call__(self, schema: dict[str, Any]) -> None:
+        """Add label, symbol and unit to the field's JSON Schema."""
+        schema["label"] = self.label
+        if self.symbol:
+            schema["symbol"] = self.symbol
+        schema["unit"] = self.unit
+
+
+def _input(description: str, *, label: str, unit: str, symbol: str = "", **kw: Any) -> Any:
+    """A Field of an input model with its :class:`InputMeta` (the one place of label and unit).
+
+    The description shows the unit: its ``[unit]`` is replaced by ``[<unit>]``; a description of
+    a field with a unit must contain ``[unit]``. kw: the other InputMeta entries (table, forms,
+    needs, if_none, items, words), the rest goes to ``Field``.
+    """
+    meta_keys = ("table", "forms", "needs", "if_none", "items", "words")
+    meta = {k: kw.pop(k) for k in meta_keys if k in kw}
+    if unit and "[unit]" not in description:
+        raise ValueError(f"description of {label!r} must show its unit as [unit]")
+    return Field(
+        description=description.replace("[unit]", f"[{unit}]"),
+        json_schema_extra=InputMeta(label=label, unit=unit, symbol=symbol, **meta),
+        **kw,
+    )
+
+
+def input_meta(model: type[BaseModel], name: str) -> InputMeta:
+    """The InputMeta of field ``name`` of an input model; KeyError naming the field if none."""
+    info = model.model_fields.get(name)
+    meta = None if info is None else info.json_schema_extra
+    if not isinstance(meta, InputMeta):
+        raise KeyError(f"{model.__name__}.{name} has no label and unit (InputMeta)")
+    return meta
+
+
+
 MIN_SPEED_STEP, MAX_SPEED_STEP = 0.1 / 3.6, 10.0
 """Accepted analysis.speed_step [m/s] (0.1 to 36 km/h): bounds of this tool, not a standard."""
 
@@ -184,51 +251,55 @@ class _Section(BaseModel):
 class Bridge(_Section):
     """The span: a simply supported Euler-Bernoulli beam."""
 
-    span: Span = Field(description="Span l between bearings [m], 0.5 to 1000.")
-    EI: FlexuralRigidity = Field(description="Bending stiffness EI of the deck [N m^2].")
-    mass_per_length: MassPerLength = Field(
-        description="Mass per unit length rho A of the deck, including ballast and track [kg/m]."
+    span: Span = _input(
+        "Span l between bearings [unit], 0.5 to 1000.", label="Span", symbol="l", unit="m"
     )
-    damping_ratio: DampingRatio = Field(
-        default=0.0,
-        description=(
-            "Modal damping ratio zeta, same for all modes [-] (0 as in the paper), or"
-            " 'en1991-2' for the EN 1991-2 Table 6.6 lower bound of bridge.deck_type."
-        ),
+    EI: FlexuralRigidity = _input(
+        "Bending stiffness EI of the deck [unit].",
+        label="Bending stiffness", symbol="EI", unit="N m^2",
+    )
+    mass_per_length: MassPerLength = _input(
+        "Mass per unit length rho A of the deck, including ballast and track [unit].",
+        label="Mass per unit length", symbol="ρA", unit="kg/m",
+    )
+    damping_ratio: DampingRatio = _input(
+        "Modal damping ratio zeta, same for all modes [unit] (0 as in the paper), or"
+        " 'en1991-2' for the EN 1991-2 Table 6.6 lower bound of bridge.deck_type.",
+        label="Damping ratio", symbol="ζ", unit="-", default=0.0,
     )
     deck_type: Literal["steel_composite", "prestressed_concrete", "reinforced_concrete"] | None = (
-        Field(default=None, description="Deck type for damping_ratio: en1991-2 (Table 6.6).")
+        _input(
+            "Deck type for damping_ratio: en1991-2 (Table 6.6).",
+            label="Deck type", unit="", table="en", if_none="not given", words=True,
+            default=None,
+        )
     )
-    track: Literal["ballasted", "direct_fastened"] = Field(
-        default="ballasted",
-        description="Track form; sets the deck acceleration limit (3.5 or 5 m/s^2).",
+    track: Literal["ballasted", "direct_fastened"] = _input(
+        "Track form; sets the deck acceleration limit (3.5 or 5 m/s^2).",
+        label="Track", unit="", table="en", words=True, default="ballasted",
     )
-    acceleration_limit: Acceleration | None = Field(
-        default=None, description="Override of the peak deck acceleration limit [m/s^2]."
+    acceleration_limit: Acceleration | None = _input(
+        "Override of the peak deck acceleration limit [unit].",
+        label="Acceleration limit", unit="m/s^2", table="en", default=None,
     )
-    support: str = Field(
-        default="simply_supported",
-        description="Support conditions; only 'simply_supported' is implemented.",
+    support: str = _input(
+        "Support conditions; only 'simply_supported' is implemented.",
+        label="Support conditions", unit="", words=True, default="simply_supported",
     )
-    classification_factor: Ratio = Field(
-        default=1.0,
-        gt=0.0,
-        le=2.0,
-        description=(
-            "Classification factor alpha applied to LM71, EN 1991-2 6.3.2(3) [-] (recommended"
-            " 1.0; the standard lists 0.75 ... 1.46)."
-        ),
+    classification_factor: Ratio = _input(
+        "Classification factor alpha applied to LM71, EN 1991-2 6.3.2(3) [unit] (recommended"
+        " 1.0; the standard lists 0.75 ... 1.46).",
+        label="Classification factor", symbol="α", unit="-", table="en",
+        default=1.0, gt=0.0, le=2.0,
     )
-    track_maintenance: Literal["careful", "standard"] = Field(
-        default="standard",
-        description=(
-            "Track maintenance for the dynamic factor of EN 1991-2 6.4.5.2: 'careful' -> Phi_2,"
-            " 'standard' -> Phi_3 (the default: the larger factor)."
-        ),
+    track_maintenance: Literal["careful", "standard"] = _input(
+        "Track maintenance for the dynamic factor of EN 1991-2 6.4.5.2: 'careful' -> Phi_2,"
+        " 'standard' -> Phi_3 (the default: the larger factor).",
+        label="Track maintenance", unit="", table="en", words=True, default="standard",
     )
-    determinant_length: Span | None = Field(
-        default=None,
-        description="Determinant length L_Phi [m] of EN 1991-2 Table 6.2 (default: the span).",
+    determinant_length: Span | None = _input(
+        "Determinant length L_Phi [unit] of EN 1991-2 Table 6.2 (default: the span).",
+        label="Determinant length", symbol="L_Φ", unit="m", table="en", default=None,
     )
 
     @field_validator("support")
@@ -275,16 +346,27 @@ Position = _quantity("length", allow_zero=True)
 class Axle(_Section):
     """One axle of a train given as a list: position behind the leading axle and load or mass."""
 
-    position: Position = Field(
-        description="Distance behind the leading axle [m] (the leading axle at 0), >= 0."
+    # an axle list is echoed in the note as its length (Train.axles); the axles are tabulated in
+    # the note's train section
+    position: Position = _input(
+        "Distance behind the leading axle [unit] (the leading axle at 0), >= 0.",
+        label="Position behind the leading axle", symbol="x", unit="m", table=None,
     )
-    load: Force | None = Field(default=None, description="Static axle load [N] (or give mass).")
-    mass: Mass | None = Field(default=None, description="Axle mass [kg] (or give load).")
-    suspension_stiffness: Stiffness | None = Field(
-        default=None, description="Spring K_s of this sprung axle [N/m] (overrides train's)."
+    load: Force | None = _input(
+        "Static axle load [unit] (or give mass).",
+        label="Axle load", symbol="P", unit="N", table=None, default=None,
     )
-    suspension_damping: DampingCoefficient | None = Field(
-        default=None, description="Viscous damper c_s of this axle [N s/m] (overrides train's)."
+    mass: Mass | None = _input(
+        "Axle mass [unit] (or give load).",
+        label="Axle mass", symbol="M", unit="kg", table=None, default=None,
+    )
+    suspension_stiffness: Stiffness | None = _input(
+        "Spring K_s of this sprung axle [unit] (overrides train's).",
+        label="Suspension stiffness", symbol="K_s", unit="N/m", table=None, default=None,
+    )
+    suspension_damping: DampingCoefficient | None = _input(
+        "Viscous damper c_s of this axle [unit] (overrides train's).",
+        label="Suspension damping", symbol="c_s", unit="N s/m", table=None, default=None,
     )
 
     @model_validator(mode="after")
@@ -301,9 +383,14 @@ class HslmB(_Section):
     project, so the user reads them off the figure.
     """
 
-    n: Count = Field(ge=1, le=MAX_HSLM_B_FORCES, strict=True, description="Number of forces N.")
-    d: _quantity("length", lo=MIN_HSLM_B_SPACING, hi=MAX_HSLM_B_SPACING) = Field(  # type: ignore[valid-type]
-        description="Spacing d of the forces [m], 2.5 to 3.5 (EN 1991-2 Fig. 6.13)."
+    n: Count = _input(
+        "Number of forces N [unit].",
+        label="HSLM-B number of forces", symbol="N", unit="-",
+        ge=1, le=MAX_HSLM_B_FORCES, strict=True,
+    )
+    d: _quantity("length", lo=MIN_HSLM_B_SPACING, hi=MAX_HSLM_B_SPACING) = _input(  # type: ignore[valid-type]
+        "Spacing d of the forces [unit], 2.5 to 3.5 (EN 1991-2 Fig. 6.13).",
+        label="HSLM-B spacing", symbol="d", unit="m",
     )
 
 
@@ -328,41 +415,47 @@ class Train(_Section):
     :class:`calc.trains.Train`.
     """
 
-    n_axles: Count | None = Field(
-        default=None, ge=1, le=MAX_AXLES, strict=True, description="Number of masses N [-]."
+    # echoed in the note: the fields of the train's form (forms=...), then the number of axles
+    # of the resolved train, then the fields of every form
+    n_axles: Count | None = _input(
+        "Number of masses N [unit].",
+        label="Number of moving masses", symbol="N", unit="-", forms=("paper",),
+        default=None, ge=1, le=MAX_AXLES, strict=True,
     )
-    spacing: Spacing | None = Field(
-        default=None, description="Spacing l_m between consecutive masses [m], 0.3 to 500."
+    spacing: Spacing | None = _input(
+        "Spacing l_m between consecutive masses [unit], 0.3 to 500.",
+        label="Spacing of the masses", symbol="l_m", unit="m", forms=("paper",), default=None,
     )
-    axle_mass: AxleMass | None = Field(
-        default=None, description="Mass M of each moving mass (one axle) [kg], 500 to 200 000."
+    axle_mass: AxleMass | None = _input(
+        "Mass M of each moving mass (one axle) [unit], 500 to 200 000.",
+        label="Mass of each moving mass", symbol="M", unit="kg", forms=("paper",), default=None,
     )
-    name: str | None = Field(
-        default=None,
-        max_length=200,
-        description=(
-            "With n_axles, axles or axles_file: a free-text label. Alone: a library train"
-            " (HSLM-A1 ... HSLM-A10, ICE2, Talgo350, AVE)."
-        ),
+    name: str | None = _input(
+        "With n_axles, axles or axles_file: a free-text label. Alone: a library train"
+        " (HSLM-A1 ... HSLM-A10, ICE2, Talgo350, AVE).",
+        label="Train (library)", unit="", forms=("named",), default=None, max_length=200,
     )
-    suspension_stiffness: Stiffness | None = Field(
-        default=None,
-        description="Spring K_s of a sprung axle [N/m] (None: unsprung moving masses).",
+    suspension_stiffness: Stiffness | None = _input(
+        "Spring K_s of a sprung axle [unit] (None: unsprung moving masses).",
+        label="Suspension stiffness per axle", symbol="K_s", unit="N/m", default=None,
     )
-    suspension_damping: DampingCoefficient = Field(
-        default=0.0, description="Viscous damper c_s of a sprung axle [N s/m]."
+    suspension_damping: DampingCoefficient = _input(
+        "Viscous damper c_s of a sprung axle [unit].",
+        label="Suspension damping per axle", symbol="c_s", unit="N s/m",
+        needs="suspension_stiffness", default=0.0,
     )
-    axles: list[Axle] | None = Field(
-        default=None,
-        description="Axles in travel order from the leading axle (at most 400).",
+    axles: list[Axle] | None = _input(
+        "Axles in travel order from the leading axle (at most 400).",
+        label="Axle list", unit="", forms=("axles",), items="axles", default=None,
     )
-    axles_file: str | None = Field(
-        default=None,
-        min_length=1,
-        max_length=1000,
-        description="CSV file of axles (position, load or mass), relative to the YAML file.",
+    axles_file: str | None = _input(
+        "CSV file of axles (position, load or mass), relative to the YAML file.",
+        label="Axle file", unit="", forms=("axles_file",),
+        default=None, min_length=1, max_length=1000,
     )
-    hslm_b: HslmB | None = Field(default=None, description="EN 1991-2 HSLM-B: {n, d}.")
+    hslm_b: HslmB | None = _input(
+        "EN 1991-2 HSLM-B: {n, d}.", label="HSLM-B", unit="", forms=("hslm_b",), default=None
+    )
 
     @property
     def form(self) -> str:
@@ -459,15 +552,18 @@ TrainSpec = Train
 class Line(_Section):
     """The line the bridge carries; sets the speed range of the design checks."""
 
-    max_speed: Speed | None = Field(default=None, description="Maximum line speed [m/s].")
-    min_speed: Speed = Field(
-        default=40.0, description="Lower end of the checked speed range [m/s] (EN 1991-2: 40)."
+    max_speed: Speed | None = _input(
+        "Maximum line speed [unit].",
+        label="Maximum line speed", symbol="v_max", unit="m/s", if_none="not given",
+        default=None,
     )
-    design_speed_factor: Ratio = Field(
-        default=1.2,
-        ge=1.0,
-        le=2.0,
-        description="Maximum design speed / max_speed [-] (EN 1991-2 §6.4.6.2: 1.2).",
+    min_speed: Speed = _input(
+        "Lower end of the checked speed range [unit] (EN 1991-2: 40).",
+        label="Lower end of the checked speeds", symbol="v_min", unit="m/s", default=40.0,
+    )
+    design_speed_factor: Ratio = _input(
+        "Maximum design speed / max_speed [unit] (EN 1991-2 §6.4.6.2: 1.2).",
+        label="Design speed / line speed", unit="-", default=1.2, ge=1.0, le=2.0,
     )
 
     @model_validator(mode="after")
@@ -487,33 +583,30 @@ class Line(_Section):
 class Analysis(_Section):
     """Settings of the calculation."""
 
-    n_modes: Count = Field(
-        default=3, ge=1, le=50, strict=True, description="Number of modes in the coupled ODE."
+    n_modes: Count = _input(
+        "Number of modes in the coupled ODE [unit].",
+        label="Modes in the coupled ODE", symbol="n", unit="-",
+        default=3, ge=1, le=50, strict=True,
     )
-    harmonics: list[Annotated[Count, Field(ge=1, le=MAX_HARMONIC, strict=True)]] = Field(
-        default_factory=lambda: [1, 2, 3],
-        min_length=1,
-        max_length=MAX_HARMONIC,
-        description="Harmonics j of the resonance speeds to report (1 = primary).",
+    harmonics: list[Annotated[Count, Field(ge=1, le=MAX_HARMONIC, strict=True)]] = _input(
+        "Harmonics j of the resonance speeds to report (1 = primary) [unit].",
+        label="Harmonics reported", symbol="j", unit="-",
+        default_factory=lambda: [1, 2, 3], min_length=1, max_length=MAX_HARMONIC,
     )
-    confirm: bool = Field(
-        default=True, strict=True, description="Confirm Eq. (26) with a moving-mass speed sweep."
+    confirm: bool = _input(
+        "Confirm Eq. (26) with a moving-mass speed sweep.",
+        label="Numerical confirmation", unit="", default=True, strict=True,
     )
-    models: list[Literal["force", "mass"]] = Field(
-        default_factory=lambda: ["force", "mass"],
-        min_length=1,
-        max_length=2,
-        description=(
-            "Axle models of the EN 1991-2 dynamic check over trains: 'force' (moving forces, with"
-            " the additional damping of Eq. 6.13 for L < 30 m) and/or 'mass' (moving masses)."
-        ),
+    models: list[Literal["force", "mass"]] = _input(
+        "Axle models of the EN 1991-2 dynamic check over trains: 'force' (moving forces, with"
+        " the additional damping of Eq. 6.13 for L < 30 m) and/or 'mass' (moving masses).",
+        label="Axle models", unit="", table="en",
+        default_factory=lambda: ["force", "mass"], min_length=1, max_length=2,
     )
-    speed_step: Speed = Field(
-        default=1.0 / 3.6,
-        description=(
-            "Speed step of the dynamic check over trains [m/s] (default 1 km/h); every peak is"
-            " refined to 0.1 km/h."
-        ),
+    speed_step: Speed = _input(
+        "Speed step of the dynamic check over trains [unit] (default 1 km/h); every peak is"
+        " refined to 0.1 km/h.",
+        label="Speed step", symbol="Δv", unit="m/s", table="en", default=1.0 / 3.6,
     )
 
     @field_validator("models")
@@ -574,14 +667,10 @@ class BridgeInput(_Section):
 
     bridge: Bridge
     train: Train
-    trains: list[Annotated[str, Field(min_length=1, max_length=200)] | Train] | None = Field(
-        default=None,
-        min_length=1,
-        max_length=40,
-        description=(
-            "Trains of the EN 1991-2 dynamic check: library names ('HSLM-A' = HSLM-A1 ... A10,"
-            " 'HSLM-A4', 'ICE2', ...) or trains in any form of train:."
-        ),
+    trains: list[Annotated[str, Field(min_length=1, max_length=200)] | Train] | None = _input(
+        "Trains of the EN 1991-2 dynamic check: library names ('HSLM-A' = HSLM-A1 ... A10,"
+        " 'HSLM-A4', 'ICE2', ...) or trains in any form of train:.",
+        label="Trains", unit="", table="en", default=None, min_length=1, max_length=40,
     )
     line: Line = Field(default_factory=Line)
     analysis: Analysis = Field(default_factory=Analysis)

@@ -21,6 +21,8 @@ from calc.report import formatting as fm
 from calc.report import plots
 from calc.report.context_dynamic import dynamic_context
 from calc.report.errors import FormulaError
+from calc.report.inputs_table import INPUT_SECTIONS, InputRow, input_rows
+from calc.report.inputs_table import unit_text as _unit_text
 from calc.report.maths import Typeset, svg_data_uri, typeset
 
 __all__ = ["build_context"]
@@ -104,115 +106,27 @@ def _meta(res: CheckResult) -> dict[str, str]:
     }
 
 
-def _inputs(res: CheckResult) -> list[dict[str, str]]:
-    b, t, li, an = res.input.bridge, res.input.train, res.input.line, res.input.analysis
-    rows = [
-        ("Span", "l", "", fm.fmt_input(b.span), "m", "bridge.span"),
-        ("Bending stiffness", "EI", "", fm.fmt_input(b.EI), "N m²", "bridge.EI"),
-        (
-            "Mass per unit length",
-            "ρA",
-            "",
-            fm.fmt_input(b.mass_per_length),
-            "kg/m",
-            "bridge.mass_per_length",
-        ),
-        ("Damping ratio", "ζ", "", fm.fmt_input(b.damping_ratio), "–", "bridge.damping_ratio"),
-        ("Support conditions", "", "", b.support.replace("_", " "), "", "bridge.support"),
-        *_train_input_rows(res),
-        (
-            "Maximum line speed",
-            "v",
-            "max",
-            "not given"
-            if li.max_speed is None
-            else f"{fm.fmt_ms(li.max_speed)} ({fm.fmt_kmh(li.max_speed)} km/h)",
-            "" if li.max_speed is None else "m/s",
-            "line.max_speed",
-        ),
-    ]
-    ks = t.suspension_stiffness
-    if ks is not None:
-        rows += [
-            (
-                "Suspension stiffness per axle",
-                "K",
-                "s",
-                fm.fmt_input(ks),
-                "N/m",
-                "train.suspension_stiffness",
-            ),
-            (
-                "Suspension damping per axle",
-                "c",
-                "s",
-                fm.fmt_input(t.suspension_damping),
-                "N s/m",
-                "train.suspension_damping",
-            ),
-        ]
-    rows.append(
-            (
-                "Lower end of the checked speeds",
-                "v",
-                "min",
-                f"{fm.fmt_ms(li.min_speed)} ({fm.fmt_kmh(li.min_speed)} km/h)",
-                "m/s",
-                "line.min_speed",
-            )
-        )
-    rows.append(
-            (
-                "Design speed / line speed",
-                "",
-                "",
-                fm.fmt_input(li.design_speed_factor),
-                "–",
-                "line.design_speed_factor",
-            )
-        )
-    rows += [
-        ("Modes in the coupled ODE", "n", "", str(an.n_modes), "–", "analysis.n_modes"),
-        (
-            "Harmonics reported",
-            "j",
-            "",
-            ", ".join(str(j) for j in an.harmonics),
-            "–",
-            "analysis.harmonics",
-        ),
-        ("Numerical confirmation", "", "", "yes" if an.confirm else "no", "", "analysis.confirm"),
-    ]
-    keys = ("quantity", "sym", "sub", "value", "unit", "field")
-    return [dict(zip(keys, r, strict=True)) for r in rows]
+def _inputs(res: CheckResult) -> list[InputRow]:
+    """The note's inputs table (section 3): every echoed input field, by section.
 
-
-def _train_input_rows(res: CheckResult) -> list[tuple[str, str, str, str, str, str]]:
-    """The train's rows of the input table: the paper's three numbers, or what names the train."""
-    t = res.input.train
-    if t.is_uniform:
-        return [
-            ("Number of moving masses", "N", "", str(t.n_axles), "–", "train.n_axles"),
-            ("Spacing of the masses", "l", "m", fm.fmt_input(t.spacing), "m", "train.spacing"),
-            ("Mass of each moving mass", "M", "", fm.fmt_input(t.axle_mass), "kg",
-             "train.axle_mass"),
-        ]
-    tr = res.train
-    name = tr.name if tr is not None else _text(t.name)
-    if t.form == "named":
-        rows = [("Train (library)", "", "", name, "", "train.name")]
-    elif t.form == "hslm_b":
-        assert t.hslm_b is not None
-        rows = [
-            ("HSLM-B number of forces", "N", "", str(t.hslm_b.n), "–", "train.hslm_b.n"),
-            ("HSLM-B spacing", "d", "", fm.fmt_input(t.hslm_b.d), "m", "train.hslm_b.d"),
-        ]
-    elif t.form == "axles_file":
-        rows = [("Axle file", "", "", _text(t.axles_file), "", "train.axles_file")]
-    else:
-        rows = [("Axle list", "", "", f"{len(t.axles or [])} axles", "", "train.axles")]
-    if tr is not None:
-        rows.append(("Number of axles", "n", "", str(tr.n_axles), "–", "(from the train)"))
+    The train gives the fields of its form, then the number of axles of the resolved train
+    (other forms than the paper's), then the fields of every form (suspension).
+    """
+    rows: list[InputRow] = []
+    for sec in INPUT_SECTIONS:
+        model = getattr(res.input, sec)
+        if sec != "train":
+            rows += input_rows(model, sec)
+            continue
+        t, tr = res.input.train, res.train
+        resolved = {"name": tr.name} if tr is not None else None
+        rows += input_rows(t, sec, form=t.form, resolved=resolved, form_fields=True)
+        if tr is not None and not t.is_uniform:
+            rows.append(
+                {"quantity": "Number of axles", "sym": "n", "sub": "", "value": str(tr.n_axles),
+                 "unit": "\u2013", "field": "(from the train)"}
+            )
+        rows += input_rows(t, sec, form=t.form, form_fields=False)
     return rows
 
 
@@ -442,13 +356,6 @@ def _confirmation(res: CheckResult) -> dict[str, Any] | None:
             "converged": bool(cv.converged),
         },
     }
-
-
-def _unit_text(unit: str | None) -> str:
-    """A unit for plain text: "-" dropped, powers as superscripts (m/s^2 -> m/s²)."""
-    if unit is None or unit.strip() in ("", "-", "1"):
-        return ""
-    return unit.replace("^2", "\u00b2").replace("^3", "\u00b3").replace("^-1", "\u207b\u00b9")
 
 
 def _quantity_text(x: float | None, unit: str) -> str:

@@ -12,6 +12,13 @@ from calc import en1991, lm71
 from calc.models import CheckResult
 from calc.report import figures_dynamic as figs
 from calc.report import formatting as fm
+from calc.report.inputs_table import (
+    INPUT_SECTIONS,
+    input_label,
+    input_meta_at,
+    input_rows,
+    input_value,
+)
 from calc.report.maths import svg_data_uri
 
 __all__ = ["dynamic_context"]
@@ -23,26 +30,51 @@ def _kmh(v: float | None) -> str:
     return fm.fmt_fixed(None if v is None else 3.6 * v, 1)
 
 
+_COMPOSED = frozenset(
+    {
+        "bridge.track", "bridge.deck_type", "bridge.damping_ratio", "bridge.acceleration_limit",
+        "bridge.track_maintenance", "bridge.determinant_length", "bridge.classification_factor",
+        "line.max_speed", "line.min_speed", "line.design_speed_factor", "analysis.speed_step",
+        "analysis.models",
+    }
+)
+"""EN input fields echoed inside the composed rows of _inputs (any other is echoed on its own)."""
+
+
+def _value(res: CheckResult, path: str) -> str:
+    """The input value at a dotted path as the table prints it, with its unit."""
+    sec, name = path.split(".")
+    value = getattr(getattr(res.input, sec), name)
+    text, unit = input_value(value, input_meta_at(path))
+    return text if unit in ("", "\u2013") else f"{text} {unit}"
+
+
 def _inputs(res: CheckResult) -> list[dict[str, str]]:
+    """The inputs of the EN check: labels from the input models' metadata (InputMeta), values
+    composed with what the check made of them; then any other EN input field on its own."""
     b, li, an = res.input.bridge, res.input.line, res.input.analysis
     d = res.dynamic
     assert d is not None
     lim = "input bridge.acceleration_limit" if b.acceleration_limit is not None else d.acc_limit_ref
+    lab = input_label
     rows = [
-        ("Track", b.track.replace("_", " "), "bridge.track"),
-        ("Deck type", (b.deck_type or "not given").replace("_", " "), "bridge.deck_type"),
-        ("Damping ratio", fm.fmt_input(b.damping_ratio), "bridge.damping_ratio"),
+        (lab("bridge.track"), _value(res, "bridge.track"), "bridge.track"),
+        (lab("bridge.deck_type"), _value(res, "bridge.deck_type"), "bridge.deck_type"),
+        (lab("bridge.damping_ratio"), _value(res, "bridge.damping_ratio"), "bridge.damping_ratio"),
         (
             "Damping of the runs",
             f"forces {fm.fmt_sig(100 * d.zeta_force, 3)} % (Δζ = {fm.fmt_sig(100 * d.delta_zeta, 3)} %),"
             f" masses {fm.fmt_sig(100 * d.zeta_mass, 3)} %",
             "EN 1991-2 Table 6.6, Eq. (6.13)",
         ),
-        ("Acceleration limit", f"{fm.fmt_sig(d.acc_limit, 3)} m/s² ({lim})", "bridge.track"),
+        (lab("bridge.acceleration_limit"), f"{fm.fmt_sig(d.acc_limit, 3)} m/s² ({lim})",
+         "bridge.track"),
         ("Deflection limit", f"L/600 = {fm.fmt_sig(1e3 * b.span / 600, 4)} mm", "EN 1990 A2.4.4.2"),
-        ("Track maintenance", f"{b.track_maintenance} → {d.phi_name}", "bridge.track_maintenance"),
-        ("Determinant length L_Φ", f"{fm.fmt_sig(d.L_phi, 4)} m", "bridge.determinant_length"),
-        ("Classification factor α", fm.fmt_input(b.classification_factor),
+        (lab("bridge.track_maintenance"), f"{b.track_maintenance} → {d.phi_name}",
+         "bridge.track_maintenance"),
+        (lab("bridge.determinant_length"), f"{fm.fmt_sig(d.L_phi, 4)} m",
+         "bridge.determinant_length"),
+        (lab("bridge.classification_factor"), _value(res, "bridge.classification_factor"),
          "bridge.classification_factor"),
         (
             "Speeds",
@@ -51,15 +83,22 @@ def _inputs(res: CheckResult) -> list[dict[str, str]]:
             f" km/h, peaks refined to {fm.fmt_sig(3.6 * d.refine_step, 3)} km/h",
             "line.*, analysis.speed_step",
         ),
-        ("Axle models", ", ".join(_MODEL_TEXT[m] for m in an.models), "analysis.models"),
+        (lab("analysis.models"), ", ".join(_MODEL_TEXT[m] for m in an.models), "analysis.models"),
         (
             "Modes",
             f"{d.n_modes}" + (f" (the 30 Hz rule asks for {d.modes_wanted})"
                               if d.modes_wanted > d.n_modes else ""),
             "EN 1991-2 6.4.6.4: max(30 Hz, 1.5 f₁), at least 3",
         ),
-        ("Trains", ", ".join(t.name for t in d.trains), "trains"),
+        (lab("trains"), ", ".join(t.name for t in d.trains), "trains"),
     ]
+    t = res.input.train
+    for sec in INPUT_SECTIONS:
+        for r in input_rows(getattr(res.input, sec), sec, table="en", form=t.form):
+            if r["field"] not in _COMPOSED:
+                sym = f"{r['sym']}_{r['sub']}" if r["sub"] else r["sym"]
+                unit = "" if r["unit"] in ("", "\u2013") else f" {r['unit']}"
+                rows.append((f"{r['quantity']} {sym}".strip(), r["value"] + unit, r["field"]))
     return [dict(zip(("quantity", "value", "field"), r, strict=True)) for r in rows]
 
 
