@@ -28,7 +28,7 @@ InputRow = dict[str, str]
 
 
 def _split_symbol(symbol: str) -> tuple[str, str]:
-    """"v_max" -> ("v", "max"): the symbol and its subscript as the note sets them."""
+    """Split a symbol at its first underscore: "v_max" -> ("v", "max") (symbol, subscript)."""
     sym, _, sub = symbol.partition("_")
     return sym, sub
 
