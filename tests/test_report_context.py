@@ -57,3 +57,12 @@ def test_context_fails_on_a_missing_field():
 
     with pytest.raises(AttributeError):
         build_context(Renamed())  # type: ignore[arg-type]
+
+
+def test_summary_sentence_keeps_its_spaces():
+    # Jinja's trim_blocks eats the newline after a block tag: text must not run together there.
+    from calc import check_bridge
+    from calc.report.render import render_html
+
+    html = render_html(check_bridge("examples/default.yaml", confirm=False))
+    assert "km/h (moving forces" in html and "km/h(" not in html
