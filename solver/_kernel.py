@@ -102,8 +102,7 @@ def _rhs(
     eta,
     sb,
     cb,
-    cl,
-    sl,
+    ax,
     klo,
     khi,
     n,
@@ -115,14 +114,9 @@ def _rhs(
     zdd,
     P,
     amp,
-    kk,
-    omega2,
-    damp,
-    mass,
+    md,
     g,
     speed,
-    ks,
-    cs,
     phi,
     G,
     rr,
@@ -132,7 +126,7 @@ def _rhs(
     """Evaluate q'' (into qdd) and body accelerations (zdd), contact forces into P[k].
 
     (sb, cb) = sin/cos(pi X_klo / l) of the first axle on the span; the others follow by the
-    fixed rotations (cl[k], sl[k]) = cos/sin(pi (x_k - x_(k-1)) / l) (X_k = X_(k-1) - (x_k -
+    fixed rotations (ax[0, k], ax[1, k]) = cos/sin(pi (x_k - x_(k-1)) / l) (X_k = X_(k-1) - (x_k -
     x_(k-1))), which avoids trig calls.  mass, ks, cs are per-axle arrays.
     Moving masses: the contact system (I + eta M G) P = ... is m x m for m axles on the span;
     when m > n the equivalent n x n modal system (I + Phi^T M Phi) q'' = b0 + Phi^T M (g - r)
@@ -142,7 +136,7 @@ def _rhs(
     """
     m = khi - klo + 1
     for i in range(n):
-        qdd[i] = -damp[i] * qd[i] - omega2[i] * q[i]
+        qdd[i] = -md[2, i] * qd[i] - md[1, i] * q[i]
     if m <= 0:
         return
     s1 = sb
@@ -150,7 +144,7 @@ def _rhs(
     for a in range(m):
         k = klo + a
         if a > 0:
-            s1, c1 = s1 * cl[k] - c1 * sl[k], c1 * cl[k] + s1 * sl[k]
+            s1, c1 = s1 * ax[0, k] - c1 * ax[1, k], c1 * ax[0, k] + s1 * ax[1, k]
         s = s1
         c = c1
         u = 0.0  # W(X_k)
@@ -159,21 +153,21 @@ def _rhs(
         pb = 0.0  # w(X_k).b0
         for i in range(n):
             ph = amp * s
-            dph = amp * kk[i] * c
+            dph = amp * md[0, i] * c
             phi[a, i] = ph
             u += ph * q[i]
             ud += ph * qd[i] + speed * dph * q[i]
-            r += 2.0 * speed * dph * qd[i] - speed * speed * kk[i] * kk[i] * ph * q[i]
+            r += 2.0 * speed * dph * qd[i] - speed * speed * md[0, i] * md[0, i] * ph * q[i]
             pb += ph * qdd[i]
             s, c = s * c1 + c * s1, c * c1 - s * s1
         if model == MODEL_OSC:
-            f = ks[k] * (z[k] - u) + cs[k] * (zd[k] - ud)
-            P[k] = mass[k] * g + f
-            zdd[k] = -f / mass[k]
+            f = ax[3, k] * (z[k] - u) + ax[4, k] * (zd[k] - ud)
+            P[k] = ax[2, k] * g + f
+            zdd[k] = -f / ax[2, k]
         elif eta == 0.0:
-            rr[a] = mass[k] * g
+            rr[a] = ax[2, k] * g
         elif m > n:
-            rr[a] = mass[k] * (g - r)  # modal (n x n) form: P_k = M_k (g - r_k - phi_k.q'')
+            rr[a] = ax[2, k] * (g - r)  # modal (n x n) form: P_k = M_k (g - r_k - phi_k.q'')
         else:
             rr[a] = g - (r + pb)  # contact form, scaled by 1/M_k (see below)
     if model != MODEL_OSC and eta != 0.0 and m > n:
@@ -182,7 +176,7 @@ def _rhs(
                 for j in range(i + 1):
                     sacc = 0.0
                     for a in range(m):
-                        sacc += mass[klo + a] * phi[a, i] * phi[a, j]
+                        sacc += ax[2, klo + a] * phi[a, i] * phi[a, j]
                     Gn[i, j] = sacc
                 Gn[i, i] += 1.0
             _chol(Gn, n)
@@ -197,7 +191,7 @@ def _rhs(
             sacc = 0.0
             for i in range(n):
                 sacc += phi[a, i] * qdd[i]
-            P[klo + a] = rr[a] - mass[klo + a] * sacc
+            P[klo + a] = rr[a] - ax[2, klo + a] * sacc
         return
     if model != MODEL_OSC:
         if eta != 0.0:
@@ -210,7 +204,7 @@ def _rhs(
                         for i in range(n):
                             sacc += phi[a, i] * phi[b, i]
                         G[a, b] = sacc
-                    G[a, a] += 1.0 / mass[klo + a]
+                    G[a, a] += 1.0 / ax[2, klo + a]
                 _chol(G, m)
             _chol_solve(G, m, rr)
         for a in range(m):
@@ -405,11 +399,24 @@ def run(
         rem = (i + 1) % 4
         wmid[i] = amp * (1.0 if rem == 1 else (-1.0 if rem == 3 else 0.0))
     phi = np.empty((mmax, n))
-    cl = np.ones(N)
-    sl = np.zeros(N)
+    # per-axle constants in one array (rows: cl, sl, mass, ks, cs) and per-mode constants in
+    # another (rows: kk, omega2, damp): every array handed to the inlined _rhs costs atomic
+    # reference-count updates at each of its four calls per step, so _rhs takes few arrays
+    ax = np.empty((5, N))
+    ax[0, 0] = 1.0
+    ax[1, 0] = 0.0
     for k in range(1, N):
-        cl[k] = math.cos(math.pi * (x[k] - x[k - 1]) / span)
-        sl[k] = math.sin(math.pi * (x[k] - x[k - 1]) / span)
+        ax[0, k] = math.cos(math.pi * (x[k] - x[k - 1]) / span)
+        ax[1, k] = math.sin(math.pi * (x[k] - x[k - 1]) / span)
+    for k in range(N):
+        ax[2, k] = mass[k]
+        ax[3, k] = ks[k]
+        ax[4, k] = cs[k]
+    md = np.empty((3, n))
+    for i in range(n):
+        md[0, i] = kk[i]
+        md[1, i] = omega2[i]
+        md[2, i] = damp[i]
     G = np.empty((mmax, mmax))
     Gn = np.empty((n, n))
     rr = np.empty(mmax)
@@ -460,8 +467,7 @@ def run(
                 eta,
                 sb,
                 cb,
-                cl,
-                sl,
+                ax,
                 klo,
                 khi,
                 n,
@@ -473,14 +479,9 @@ def run(
                 zdd,
                 P,
                 amp,
-                kk,
-                omega2,
-                damp,
-                mass,
+                md,
                 g,
                 speed,
-                ks,
-                cs,
                 phi,
                 G,
                 rr,
@@ -549,8 +550,7 @@ def run(
                 eta,
                 sb2,
                 cb2,
-                cl,
-                sl,
+                ax,
                 klo,
                 khi,
                 n,
@@ -562,14 +562,9 @@ def run(
                 zdd,
                 P,
                 amp,
-                kk,
-                omega2,
-                damp,
-                mass,
+                md,
                 g,
                 speed,
-                ks,
-                cs,
                 phi,
                 G,
                 rr,
@@ -595,8 +590,7 @@ def run(
                 eta,
                 sb2,
                 cb2,
-                cl,
-                sl,
+                ax,
                 klo,
                 khi,
                 n,
@@ -608,14 +602,9 @@ def run(
                 zdd,
                 P,
                 amp,
-                kk,
-                omega2,
-                damp,
-                mass,
+                md,
                 g,
                 speed,
-                ks,
-                cs,
                 phi,
                 G,
                 rr,
@@ -643,8 +632,7 @@ def run(
                 eta,
                 sb4,
                 cb4,
-                cl,
-                sl,
+                ax,
                 klo,
                 khi,
                 n,
@@ -656,14 +644,9 @@ def run(
                 zdd,
                 P,
                 amp,
-                kk,
-                omega2,
-                damp,
-                mass,
+                md,
                 g,
                 speed,
-                ks,
-                cs,
                 phi,
                 G,
                 rr,
