@@ -5,10 +5,13 @@ Targets: <= 3 s each on the 2-core reference machine (default example: issue "De
 EN check: issue 11, all ten HSLM-A trains, both axle models, all checks, no note). The first call
 in a process pays numba's cache load (or compile); the figure that counts is the warm call,
 printed beside it. The EN check is also timed per axle model (forces only, masses only) so the
-share of each is visible. Run: python benchmarks/bench_checks.py [--quick]  (--quick: one warm
+share of each is visible, and the EN stage alone is timed under its former scheme (one train x
+model at a time) beside the current one (all side by side), interleaved. Run: python benchmarks/bench_checks.py [--quick]  (--quick: one warm
 call instead of three).
 """
 
+import json
+import os
 import statistics
 import sys
 import time
@@ -43,6 +46,39 @@ def _timed(d: dict, repeat: int) -> tuple[float, float, object]:
     return first, statistics.median(times), res
 
 
+def _dump(dyn: object) -> str:
+    """Every number of a DynamicResult but its wall time, as text (NaN compares equal)."""
+    d = dyn.model_dump()  # type: ignore[attr-defined]
+    d.pop("wall_time")
+    return json.dumps(d, sort_keys=True)
+
+
+def bench_en_schemes(repeat: int) -> None:
+    """The EN stage alone (calc.dynamic.run_dynamic), former scheme (trains x models one after
+    the other, each sweep on the solver's threads) against the current one (trains x models side
+    by side, one thread each), interleaved in this run; the results must be identical."""
+    from calc.case import build_case
+    from calc.closed_form import closed_form
+    from calc.dynamic import run_dynamic
+
+    case = build_case(EN_40)
+    cf = closed_form(case)
+    run_dynamic(case, cf)  # warm
+    times: dict[bool, list[float]] = {False: [], True: []}
+    dumps = {}
+    for _ in range(max(3, repeat)):
+        for parallel in (False, True):
+            t0 = time.perf_counter()
+            st = run_dynamic(case, cf, parallel=parallel)
+            times[parallel].append(time.perf_counter() - t0)
+            dumps[parallel] = _dump(st.result)
+    old, new = (statistics.median(times[p]) for p in (False, True))
+    same = "identical" if dumps[False] == dumps[True] else "DIFFERENT"
+    print(f"  EN stage alone (run_dynamic), warm medians of {len(times[True])}, interleaved:"
+          f" one job at a time {old:.3f} s, jobs side by side {new:.3f} s -> {old / new:.2f}x;"
+          f" results {same}; load average {os.getloadavg()[0]:.2f}")
+
+
 def bench_en(repeat: int) -> None:
     first, warm, res = _timed(EN_40, repeat)
     dyn = res.dynamic
@@ -60,6 +96,7 @@ def bench_en(repeat: int) -> None:
               f" {g.speed * 3.6:.1f} km/h)")
     for c in res.checks:
         print(f"  {c.status:<4} {c.name}: {c.value if c.value is None else round(c.value, 4)}")
+    bench_en_schemes(repeat)
 
 
 def main() -> None:

@@ -31,6 +31,7 @@ import math
 import re
 import time
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -255,13 +256,19 @@ def run_train(
     grid: np.ndarray,
     y_stat: float,
     step: float,
+    workers: int | None = None,
 ) -> tuple[TrainRun, _Samples]:
-    """One train under one axle model over ``grid`` [m/s], peaks refined; also the grid samples."""
+    """One train under one axle model over ``grid`` [m/s], peaks refined; also the grid samples.
+
+    workers: solver threads of each sweep (None: ``case.workers``, or the solver's default). The
+    results do not depend on it (the solver cuts its batches independently of the threads).
+    """
     import solver
 
     b = case.input.bridge
     zeta = case.damping.zeta_force if model == "force" else case.damping.zeta_mass
     v_lo, v_hi = float(grid[0]), float(grid[-1])
+    options = case.solver_options() if workers is None else {"workers": workers}
 
     def evaluate(speeds: np.ndarray) -> _Samples:
         r = solver.sweep(
@@ -274,7 +281,7 @@ def run_train(
             model=model,
             n_modes=case.range_modes,
             damping=zeta,
-            **case.solver_options(),
+            **options,
         )
         cmin = r.contact_min if model == "mass" else np.full(speeds.shape, np.nan)
         return _Samples(np.asarray(speeds, float), r.acc_max, r.w_max, cmin)
@@ -504,8 +511,81 @@ def _base_dir(case: Case) -> Path | None:
     return None if case.source.startswith("<") else Path(case.source).parent
 
 
-def run_dynamic(case: Case, cf: ClosedForm, progress: Progress | None = None) -> DynamicStage:
+def _run_jobs(
+    case: Case,
+    trains_in: list[lib.Train],
+    y_stats: list[float],
+    grid: np.ndarray,
+    parallel: bool,
+    progress: Progress | None,
+) -> dict[tuple[int, str], tuple[TrainRun, _Samples]]:
+    """:func:`run_train` of every (train index, model), keyed so.
+
+    parallel: the jobs run on a pool of threads made for this call (``case.workers`` threads, or
+    one per core), each job's sweeps in its thread (workers=1); the longest jobs (moving masses,
+    most axle-steps) start first so the threads finish together. The refinement's small sweeps
+    of 2-16 speeds then keep every core busy instead of leaving all but one idle. Without
+    ``parallel`` the jobs run one after the other, each sweep on the solver's threads. The
+    results are the same either way: the solver's batches do not depend on the thread count.
+    """
+    import solver.core as sc
+
+    an = case.input.analysis
+    step = an.speed_step
+    keys = [(j, m) for j in range(len(trains_in)) for m in an.models]
+    n_jobs = len(keys)
+    nth = sc._workers(case.workers, n_jobs) if parallel else 1
+
+    def label(key: tuple[int, str]) -> str:
+        return f"EN 1991-2 dynamic check: {trains_in[key[0]].name}, moving {key[1]}es"
+
+    def job(key: tuple[int, str], workers: int | None) -> tuple[TrainRun, _Samples]:
+        j, model = key
+        return run_train(case, trains_in[j], model, grid, y_stats[j], step, workers=workers)
+
+    done: dict[tuple[int, str], tuple[TrainRun, _Samples]] = {}
+    if nth == 1:
+        for i, key in enumerate(keys):
+            if progress is not None:
+                progress(i / n_jobs, label(key))
+            done[key] = job(key, None)
+        return done
+
+    def cost(key: tuple[int, str]) -> float:
+        j, model = key
+        tr = trains_in[j]
+        e = sc.estimate_work(
+            case.input.bridge.EI, case.input.bridge.mass_per_length, case.input.bridge.span,
+            tr.positions, grid, case.range_modes, model=model, axle_masses=tr.masses,
+        )
+        # moving masses cost about one axle-step each; moving forces are far cheaper per step
+        return float(e.axle_steps if model == "mass" else 0.05 * e.steps)
+
+    order = sorted(keys, key=lambda k: -cost(k))
+    if progress is not None:
+        progress(0.0, label(order[0]))
+    with ThreadPoolExecutor(max_workers=nth, thread_name_prefix="en1991") as pool:
+        futures = {pool.submit(job, key, 1): key for key in order}
+        try:
+            for i, f in enumerate(as_completed(futures)):
+                key = futures[f]
+                done[key] = f.result()
+                if progress is not None:
+                    progress((i + 1) / n_jobs, label(key))
+        except BaseException:
+            for f in futures:  # a refused run: do not start the rest
+                f.cancel()
+            raise
+    return done
+
+
+def run_dynamic(
+    case: Case, cf: ClosedForm, progress: Progress | None = None, *, parallel: bool = True
+) -> DynamicStage:
     """The stage: expand the trains, run every train x model over the speed range, envelopes.
+
+    parallel: run the trains x models side by side on the solver's threads (default; see
+    :func:`_run_jobs`); False runs them one after the other (the former scheme, same results).
 
     Raises InputError when ``trains:`` is given without line.max_speed (no speed range to check);
     a real train given as ``train:`` alone without line.max_speed gets no EN check (None).
@@ -530,22 +610,20 @@ def run_dynamic(case: Case, cf: ClosedForm, progress: Progress | None = None) ->
     v_lo, v_hi = case.speed_range
     grid = speed_grid(v_lo, v_hi, an.speed_step)
     refuse_if_too_large(case, trains_in, grid)
-    n_jobs = len(trains_in) * len(an.models)
     out: list[DynamicTrain] = []
     bases: list[tuple[TrainRun, Any]] = []
-    done = 0
-    for tr in trains_in:
-        st = static_max_axles(tr.positions, tr.loads, b.span)
-        y_stat = st.deflection_EI / b.EI
+    statics = [static_max_axles(tr.positions, tr.loads, b.span) for tr in trains_in]
+    y_stats = [st.deflection_EI / b.EI for st in statics]
+    done_jobs = _run_jobs(case, trains_in, y_stats, grid, parallel, progress)
+    for j, tr in enumerate(trains_in):
+        st = statics[j]
+        y_stat = y_stats[j]
         m_stat = lm71.static_midspan_effects(tr.positions, tr.loads, b.span, b.EI).moment
         runs = []
         for model in an.models:
-            if progress is not None:
-                progress(done / n_jobs, f"EN 1991-2 dynamic check: {tr.name}, moving {model}es")
-            run, base = run_train(case, tr, model, grid, y_stat, an.speed_step)
+            run, base = done_jobs[(j, model)]
             runs.append(run)
             bases.append((run, base))
-            done += 1
         a_k = sg.alpha_k(st.mass_on_span, b.mass_per_length, b.span)
         # mean occupancy needs a train length: for a single axle alpha_bar is taken as alpha_k
         a_bar = (
