@@ -351,16 +351,51 @@ def governing_history(case: Case, train: lib.Train, model: str, speed: float) ->
     )
 
 
+def _signature_peaks(cf: ClosedForm, train: lib.Train, v_lo: float, v_hi: float) -> Any:
+    """The train signature's resonance wavelengths between v_lo / f_1 and v_hi / f_1 (none when
+    the signature cannot be formed)."""
+    try:
+        return sg.resonance_wavelengths(
+            train.positions, train.loads, v_lo / cf.f_1, v_hi / cf.f_1
+        )
+    except ValueError:
+        return ()
+
+
+def _train_extras(
+    case: Case, cf: ClosedForm, tr: lib.Train, st: Any, grid: np.ndarray, v_lo: float, v_hi: float
+) -> dict[str, Any]:
+    """What the stage reports of one train beside its sweeps: static midspan moment [N m],
+    alpha_k and alpha_bar [-], DER and LIR peak accelerations over ``grid`` [m/s^2] and the
+    signature's resonance wavelengths between v_lo and v_hi [m/s]."""
+    b = case.input.bridge
+    a_k = sg.alpha_k(st.mass_on_span, b.mass_per_length, b.span)
+    # mean occupancy needs a train length: for a single axle alpha_bar is taken as alpha_k
+    a_bar = (
+        sg.mass_correction(tr.positions, tr.loads, b.span, b.mass_per_length).alpha_bar
+        if tr.n_axles > 1
+        else a_k
+    )
+    zeta = case.damping.zeta_force
+    mu, f1 = b.mass_per_length, cf.f_1
+    return {
+        "m_stat": lm71.static_midspan_effects(tr.positions, tr.loads, b.span, b.EI).moment,
+        "a_k": a_k,
+        "a_bar": a_bar,
+        "der": np.asarray(sg.a_max_DER(tr.positions, tr.loads, b.span, mu, f1, zeta, grid)),
+        "lir": np.asarray(sg.a_max_LIR(tr.positions, tr.loads, b.span, mu, f1, zeta, grid)),
+        "peaks": _signature_peaks(cf, tr, v_lo, v_hi),
+    }
+
+
 def _resonances(
     case: Case, cf: ClosedForm, train: lib.Train, alpha_k: float, alpha_bar: float,
-    v_lo: float, v_hi: float, runs: list[TrainRun],
+    v_lo: float, v_hi: float, runs: list[TrainRun], peaks: Any = None,
 ) -> list[TrainResonance]:
     span = case.input.bridge.span
     f1 = cf.f_1
-    try:
-        peaks = sg.resonance_wavelengths(train.positions, train.loads, v_lo / f1, v_hi / f1)
-    except ValueError:
-        peaks = ()
+    if peaks is None:
+        peaks = _signature_peaks(cf, train, v_lo, v_hi)
     ref = next((r for r in runs if r.model == "mass"), runs[0] if runs else None)
     out = []
     for p in peaks:
@@ -518,8 +553,10 @@ def _run_jobs(
     grid: np.ndarray,
     parallel: bool,
     progress: Progress | None,
-) -> dict[tuple[int, str], tuple[TrainRun, _Samples]]:
-    """:func:`run_train` of every (train index, model), keyed so.
+    side: Callable[[], Any] = lambda: None,
+) -> tuple[dict[tuple[int, str], tuple[TrainRun, _Samples]], Any]:
+    """:func:`run_train` of every (train index, model), keyed so, and what ``side()`` returns
+    (called in this thread while the pool runs the jobs).
 
     parallel: the jobs run on a pool of threads made for this call (``case.workers`` threads, or
     one per core), each job's sweeps in its thread (workers=1); the longest jobs (moving masses,
@@ -549,7 +586,7 @@ def _run_jobs(
             if progress is not None:
                 progress(i / n_jobs, label(key))
             done[key] = job(key, None)
-        return done
+        return done, side()
 
     def cost(key: tuple[int, str]) -> float:
         j, model = key
@@ -567,6 +604,7 @@ def _run_jobs(
     with ThreadPoolExecutor(max_workers=nth, thread_name_prefix="en1991") as pool:
         futures = {pool.submit(job, key, 1): key for key in order}
         try:
+            more = side()
             for i, f in enumerate(as_completed(futures)):
                 key = futures[f]
                 done[key] = f.result()
@@ -576,7 +614,7 @@ def _run_jobs(
             for f in futures:  # a refused run: do not start the rest
                 f.cancel()
             raise
-    return done
+    return done, more
 
 
 def run_dynamic(
@@ -614,30 +652,25 @@ def run_dynamic(
     bases: list[tuple[TrainRun, Any]] = []
     statics = [static_max_axles(tr.positions, tr.loads, b.span) for tr in trains_in]
     y_stats = [st.deflection_EI / b.EI for st in statics]
-    done_jobs = _run_jobs(case, trains_in, y_stats, grid, parallel, progress)
+
+    def extras() -> list[dict[str, Any]]:
+        return [
+            _train_extras(case, cf, tr, st, grid, v_lo, v_hi)
+            for tr, st in zip(trains_in, statics, strict=True)
+        ]
+
+    # the static, signature and DER/LIR work of every train runs here while the pool's threads
+    # run the sweeps (their kernels release the GIL)
+    done_jobs, more = _run_jobs(case, trains_in, y_stats, grid, parallel, progress, extras)
     for j, tr in enumerate(trains_in):
-        st = statics[j]
         y_stat = y_stats[j]
-        m_stat = lm71.static_midspan_effects(tr.positions, tr.loads, b.span, b.EI).moment
+        x = more[j]
+        m_stat, a_k, a_bar, der, lir = x["m_stat"], x["a_k"], x["a_bar"], x["der"], x["lir"]
         runs = []
         for model in an.models:
             run, base = done_jobs[(j, model)]
             runs.append(run)
             bases.append((run, base))
-        a_k = sg.alpha_k(st.mass_on_span, b.mass_per_length, b.span)
-        # mean occupancy needs a train length: for a single axle alpha_bar is taken as alpha_k
-        a_bar = (
-            sg.mass_correction(tr.positions, tr.loads, b.span, b.mass_per_length).alpha_bar
-            if tr.n_axles > 1
-            else a_k
-        )
-        zeta = case.damping.zeta_force
-        der = np.asarray(
-            sg.a_max_DER(tr.positions, tr.loads, b.span, b.mass_per_length, cf.f_1, zeta, grid)
-        )
-        lir = np.asarray(
-            sg.a_max_LIR(tr.positions, tr.loads, b.span, b.mass_per_length, cf.f_1, zeta, grid)
-        )
         idd, il = int(np.argmax(der)), int(np.argmax(lir))
         out.append(
             DynamicTrain(
@@ -650,7 +683,9 @@ def run_dynamic(
                 m_stat=m_stat,
                 alpha_k=a_k,
                 alpha_bar=a_bar,
-                resonances=_resonances(case, cf, tr, a_k, a_bar, v_lo, v_hi, runs),
+                resonances=_resonances(
+                    case, cf, tr, a_k, a_bar, v_lo, v_hi, runs, x["peaks"]
+                ),
                 der_peak=float(der[idd]),
                 der_speed=float(grid[idd]),
                 lir_peak=float(lir[il]),
