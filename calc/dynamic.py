@@ -31,6 +31,7 @@ import math
 import re
 import time
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -255,13 +256,19 @@ def run_train(
     grid: np.ndarray,
     y_stat: float,
     step: float,
+    workers: int | None = None,
 ) -> tuple[TrainRun, _Samples]:
-    """One train under one axle model over ``grid`` [m/s], peaks refined; also the grid samples."""
+    """One train under one axle model over ``grid`` [m/s], peaks refined; also the grid samples.
+
+    workers: solver threads of each sweep (None: ``case.workers``, or the solver's default). The
+    results do not depend on it (the solver cuts its batches independently of the threads).
+    """
     import solver
 
     b = case.input.bridge
     zeta = case.damping.zeta_force if model == "force" else case.damping.zeta_mass
     v_lo, v_hi = float(grid[0]), float(grid[-1])
+    options = case.solver_options() if workers is None else {"workers": workers}
 
     def evaluate(speeds: np.ndarray) -> _Samples:
         r = solver.sweep(
@@ -274,7 +281,7 @@ def run_train(
             model=model,
             n_modes=case.range_modes,
             damping=zeta,
-            **case.solver_options(),
+            **options,
         )
         cmin = r.contact_min if model == "mass" else np.full(speeds.shape, np.nan)
         return _Samples(np.asarray(speeds, float), r.acc_max, r.w_max, cmin)
@@ -344,16 +351,51 @@ def governing_history(case: Case, train: lib.Train, model: str, speed: float) ->
     )
 
 
+def _signature_peaks(cf: ClosedForm, train: lib.Train, v_lo: float, v_hi: float) -> Any:
+    """The train signature's resonance wavelengths between v_lo / f_1 and v_hi / f_1 (none when
+    the signature cannot be formed)."""
+    try:
+        return sg.resonance_wavelengths(
+            train.positions, train.loads, v_lo / cf.f_1, v_hi / cf.f_1
+        )
+    except ValueError:
+        return ()
+
+
+def _train_extras(
+    case: Case, cf: ClosedForm, tr: lib.Train, st: Any, grid: np.ndarray, v_lo: float, v_hi: float
+) -> dict[str, Any]:
+    """What the stage reports of one train beside its sweeps: static midspan moment [N m],
+    alpha_k and alpha_bar [-], DER and LIR peak accelerations over ``grid`` [m/s^2] and the
+    signature's resonance wavelengths between v_lo and v_hi [m/s]."""
+    b = case.input.bridge
+    a_k = sg.alpha_k(st.mass_on_span, b.mass_per_length, b.span)
+    # mean occupancy needs a train length: for a single axle alpha_bar is taken as alpha_k
+    a_bar = (
+        sg.mass_correction(tr.positions, tr.loads, b.span, b.mass_per_length).alpha_bar
+        if tr.n_axles > 1
+        else a_k
+    )
+    zeta = case.damping.zeta_force
+    mu, f1 = b.mass_per_length, cf.f_1
+    return {
+        "m_stat": lm71.static_midspan_effects(tr.positions, tr.loads, b.span, b.EI).moment,
+        "a_k": a_k,
+        "a_bar": a_bar,
+        "der": np.asarray(sg.a_max_DER(tr.positions, tr.loads, b.span, mu, f1, zeta, grid)),
+        "lir": np.asarray(sg.a_max_LIR(tr.positions, tr.loads, b.span, mu, f1, zeta, grid)),
+        "peaks": _signature_peaks(cf, tr, v_lo, v_hi),
+    }
+
+
 def _resonances(
     case: Case, cf: ClosedForm, train: lib.Train, alpha_k: float, alpha_bar: float,
-    v_lo: float, v_hi: float, runs: list[TrainRun],
+    v_lo: float, v_hi: float, runs: list[TrainRun], peaks: Any = None,
 ) -> list[TrainResonance]:
     span = case.input.bridge.span
     f1 = cf.f_1
-    try:
-        peaks = sg.resonance_wavelengths(train.positions, train.loads, v_lo / f1, v_hi / f1)
-    except ValueError:
-        peaks = ()
+    if peaks is None:
+        peaks = _signature_peaks(cf, train, v_lo, v_hi)
     ref = next((r for r in runs if r.model == "mass"), runs[0] if runs else None)
     out = []
     for p in peaks:
@@ -504,8 +546,84 @@ def _base_dir(case: Case) -> Path | None:
     return None if case.source.startswith("<") else Path(case.source).parent
 
 
-def run_dynamic(case: Case, cf: ClosedForm, progress: Progress | None = None) -> DynamicStage:
+def _run_jobs(
+    case: Case,
+    trains_in: list[lib.Train],
+    y_stats: list[float],
+    grid: np.ndarray,
+    parallel: bool,
+    progress: Progress | None,
+    side: Callable[[], Any] = lambda: None,
+) -> tuple[dict[tuple[int, str], tuple[TrainRun, _Samples]], Any]:
+    """:func:`run_train` of every (train index, model), keyed so, and what ``side()`` returns
+    (called in this thread while the pool runs the jobs).
+
+    parallel: the jobs run on a pool of threads made for this call (``case.workers`` threads, or
+    one per core), each job's sweeps in its thread (workers=1); the longest jobs (moving masses,
+    most axle-steps) start first so the threads finish together. The refinement's small sweeps
+    of 2-16 speeds then keep every core busy instead of leaving all but one idle. Without
+    ``parallel`` the jobs run one after the other, each sweep on the solver's threads. The
+    results are the same either way: the solver's batches do not depend on the thread count.
+    """
+    import solver.core as sc
+
+    an = case.input.analysis
+    step = an.speed_step
+    keys = [(j, m) for j in range(len(trains_in)) for m in an.models]
+    n_jobs = len(keys)
+    nth = sc._workers(case.workers, n_jobs) if parallel else 1
+
+    def label(key: tuple[int, str]) -> str:
+        return f"EN 1991-2 dynamic check: {trains_in[key[0]].name}, moving {key[1]}es"
+
+    def job(key: tuple[int, str], workers: int | None) -> tuple[TrainRun, _Samples]:
+        j, model = key
+        return run_train(case, trains_in[j], model, grid, y_stats[j], step, workers=workers)
+
+    done: dict[tuple[int, str], tuple[TrainRun, _Samples]] = {}
+    if nth == 1:
+        for i, key in enumerate(keys):
+            if progress is not None:
+                progress(i / n_jobs, label(key))
+            done[key] = job(key, None)
+        return done, side()
+
+    def cost(key: tuple[int, str]) -> float:
+        j, model = key
+        tr = trains_in[j]
+        e = sc.estimate_work(
+            case.input.bridge.EI, case.input.bridge.mass_per_length, case.input.bridge.span,
+            tr.positions, grid, case.range_modes, model=model, axle_masses=tr.masses,
+        )
+        # moving masses cost about one axle-step each; moving forces are far cheaper per step
+        return float(e.axle_steps if model == "mass" else 0.05 * e.steps)
+
+    order = sorted(keys, key=lambda k: -cost(k))
+    if progress is not None:
+        progress(0.0, label(order[0]))
+    with ThreadPoolExecutor(max_workers=nth, thread_name_prefix="en1991") as pool:
+        futures = {pool.submit(job, key, 1): key for key in order}
+        try:
+            more = side()
+            for i, f in enumerate(as_completed(futures)):
+                key = futures[f]
+                done[key] = f.result()
+                if progress is not None:
+                    progress((i + 1) / n_jobs, label(key))
+        except BaseException:
+            for f in futures:  # a refused run: do not start the rest
+                f.cancel()
+            raise
+    return done, more
+
+
+def run_dynamic(
+    case: Case, cf: ClosedForm, progress: Progress | None = None, *, parallel: bool = True
+) -> DynamicStage:
     """The stage: expand the trains, run every train x model over the speed range, envelopes.
+
+    parallel: run the trains x models side by side on the solver's threads (default; see
+    :func:`_run_jobs`); False runs them one after the other (the former scheme, same results).
 
     Raises InputError when ``trains:`` is given without line.max_speed (no speed range to check);
     a real train given as ``train:`` alone without line.max_speed gets no EN check (None).
@@ -530,36 +648,29 @@ def run_dynamic(case: Case, cf: ClosedForm, progress: Progress | None = None) ->
     v_lo, v_hi = case.speed_range
     grid = speed_grid(v_lo, v_hi, an.speed_step)
     refuse_if_too_large(case, trains_in, grid)
-    n_jobs = len(trains_in) * len(an.models)
     out: list[DynamicTrain] = []
     bases: list[tuple[TrainRun, Any]] = []
-    done = 0
-    for tr in trains_in:
-        st = static_max_axles(tr.positions, tr.loads, b.span)
-        y_stat = st.deflection_EI / b.EI
-        m_stat = lm71.static_midspan_effects(tr.positions, tr.loads, b.span, b.EI).moment
+    statics = [static_max_axles(tr.positions, tr.loads, b.span) for tr in trains_in]
+    y_stats = [st.deflection_EI / b.EI for st in statics]
+
+    def extras() -> list[dict[str, Any]]:
+        return [
+            _train_extras(case, cf, tr, st, grid, v_lo, v_hi)
+            for tr, st in zip(trains_in, statics, strict=True)
+        ]
+
+    # the static, signature and DER/LIR work of every train runs here while the pool's threads
+    # run the sweeps (their kernels release the GIL)
+    done_jobs, more = _run_jobs(case, trains_in, y_stats, grid, parallel, progress, extras)
+    for j, tr in enumerate(trains_in):
+        y_stat = y_stats[j]
+        x = more[j]
+        m_stat, a_k, a_bar, der, lir = x["m_stat"], x["a_k"], x["a_bar"], x["der"], x["lir"]
         runs = []
         for model in an.models:
-            if progress is not None:
-                progress(done / n_jobs, f"EN 1991-2 dynamic check: {tr.name}, moving {model}es")
-            run, base = run_train(case, tr, model, grid, y_stat, an.speed_step)
+            run, base = done_jobs[(j, model)]
             runs.append(run)
             bases.append((run, base))
-            done += 1
-        a_k = sg.alpha_k(st.mass_on_span, b.mass_per_length, b.span)
-        # mean occupancy needs a train length: for a single axle alpha_bar is taken as alpha_k
-        a_bar = (
-            sg.mass_correction(tr.positions, tr.loads, b.span, b.mass_per_length).alpha_bar
-            if tr.n_axles > 1
-            else a_k
-        )
-        zeta = case.damping.zeta_force
-        der = np.asarray(
-            sg.a_max_DER(tr.positions, tr.loads, b.span, b.mass_per_length, cf.f_1, zeta, grid)
-        )
-        lir = np.asarray(
-            sg.a_max_LIR(tr.positions, tr.loads, b.span, b.mass_per_length, cf.f_1, zeta, grid)
-        )
         idd, il = int(np.argmax(der)), int(np.argmax(lir))
         out.append(
             DynamicTrain(
@@ -572,7 +683,9 @@ def run_dynamic(case: Case, cf: ClosedForm, progress: Progress | None = None) ->
                 m_stat=m_stat,
                 alpha_k=a_k,
                 alpha_bar=a_bar,
-                resonances=_resonances(case, cf, tr, a_k, a_bar, v_lo, v_hi, runs),
+                resonances=_resonances(
+                    case, cf, tr, a_k, a_bar, v_lo, v_hi, runs, x["peaks"]
+                ),
                 der_peak=float(der[idd]),
                 der_speed=float(grid[idd]),
                 lir_peak=float(lir[il]),
