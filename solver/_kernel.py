@@ -347,6 +347,75 @@ def _acc_refine(f, nbuf, last, acc_max):
     return acc_max
 
 
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, inline="always")
+def _pick5(f0, f1, f2, f3, f4, idx):
+    """f_idx of five scalars (idx in 0..4)."""
+    if idx == 0:
+        return f0
+    if idx == 1:
+        return f1
+    if idx == 2:
+        return f2
+    if idx == 3:
+        return f3
+    return f4
+
+
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
+def _quartic_peak5(f0, f1, f2, f3, f4, idx, lo, hi):
+    """_quartic_peak with the five samples as scalars (no array argument: no reference
+    counting in the per-speed loop of run_mass_batch); same arithmetic."""
+    fi = _pick5(f0, f1, f2, f3, f4, idx)
+    sg = 1.0 if fi >= 0.0 else -1.0
+    fm2 = sg * f0
+    fm1 = sg * f1
+    g0 = sg * f2
+    g1 = sg * f3
+    g2 = sg * f4
+    d1 = (fm2 - 8.0 * fm1 + 8.0 * g1 - g2) / 12.0
+    d2 = (-fm2 + 16.0 * fm1 - 30.0 * g0 + 16.0 * g1 - g2) / 12.0
+    d3 = (-fm2 + 2.0 * fm1 - 2.0 * g1 + g2) / 2.0
+    d4 = fm2 - 4.0 * fm1 + 6.0 * g0 - 4.0 * g1 + g2
+    x = idx - 2.0
+    for _ in range(6):
+        dp = d1 + x * (d2 + x * (0.5 * d3 + x * d4 / 6.0))
+        ddp = d2 + x * (d3 + 0.5 * x * d4)
+        if ddp >= 0.0:
+            break
+        x = min(hi, max(lo, x - dp / ddp))
+    val = g0 + x * (d1 + x * (0.5 * d2 + x * (d3 / 6.0 + x * d4 / 24.0)))
+    return max(val, sg * fi)
+
+
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
+def _acc_refine5(f0, f1, f2, f3, f4, nbuf, last, acc_max):
+    """_acc_refine with the five node values as scalars (see _quartic_peak5)."""
+    if nbuf < 5:
+        return acc_max
+    for idx in range(5):
+        if idx < 2 and nbuf != 5:
+            continue
+        if idx > 2 and not last:
+            continue
+        a = abs(_pick5(f0, f1, f2, f3, f4, idx))
+        if a <= 0.5 * acc_max:
+            continue
+        if idx > 0 and abs(_pick5(f0, f1, f2, f3, f4, idx - 1)) > a:
+            continue
+        if idx < 4 and abs(_pick5(f0, f1, f2, f3, f4, idx + 1)) > a:
+            continue
+        lo = -2.0 if idx < 2 else (-1.0 if idx == 2 else 0.0)
+        hi = 2.0 if idx > 2 else (1.0 if idx == 2 else 0.0)
+        if idx == 0:
+            hi = -1.0
+        if idx == 4:
+            lo = 1.0
+        ap = _quartic_peak5(f0, f1, f2, f3, f4, idx, lo, hi)
+        if ap > acc_max:
+            acc_max = ap
+    return acc_max
+
+
 @njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
 def run(
     model,
@@ -986,7 +1055,6 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
     w_prev = np.zeros(G)
     d_prev = np.zeros(G)
     abuf = np.zeros((5, G))
-    fb = np.empty(5)
     node = 0
     for p in range(n_forced):
         klo = klo_a[p]
@@ -1030,10 +1098,18 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
                     if abs(am[b]) > acc_max[b]:
                         acc_max[b] = abs(am[b])
             if nbuf >= 5:
+                last = st == nst
                 for b in range(G):
-                    for e in range(5):
-                        fb[e] = abuf[e, b]
-                    acc_max[b] = _acc_refine(fb, nbuf, st == nst, acc_max[b])
+                    acc_max[b] = _acc_refine5(
+                        abuf[0, b],
+                        abuf[1, b],
+                        abuf[2, b],
+                        abuf[3, b],
+                        abuf[4, b],
+                        nbuf,
+                        last,
+                        acc_max[b],
+                    )
             # contact forces P_k = M_k (g - phi.q'' - 2 v dphi.q' + v^2 k^2 phi.q)
             for a in range(m):
                 for b in range(G):
