@@ -94,49 +94,40 @@ def pieces(x, span, speed, h_target, tail_time):
     return t_a, t_b, ns, klo, khi, n_forced
 
 
+# Rows of the workspaces of ``run`` (every array handed to the inlined _rhs costs atomic
+# reference-count updates at each of its four calls per RK4 step, so the per-mode and the
+# per-axle vectors live in one (rows, n) and one (rows, N) array).  wn rows: kk, omega^2,
+# 2 zeta omega, then the modal state and stage vectors; wN rows: cos / sin of the axle-to-axle
+# rotation, mass, ks, cs, then the body states, contact forces and the contact right-hand side.
+_KK, _OM2, _DMP, _Q, _QD, _QDD, _TQ, _TV, _SQ, _SV = 0, 1, 2, 3, 4, 5, 6, 7, 8, 9
+_NWN = 10
+_CL, _SL, _M, _KS, _CS, _Z, _ZD, _ZDD, _P, _TZ, _TZD, _SZ, _SZD, _RR = range(14)
+_NWN_AX = 14
+
+
 @njit(
     cache=True, nogil=True, inline="always", error_model="numpy", boundscheck=False, fastmath=True
 )
 def _rhs(
-    model,
-    eta,
-    sb,
-    cb,
-    ax,
-    klo,
-    khi,
-    n,
-    q,
-    qd,
-    z,
-    zd,
-    qdd,
-    zdd,
-    P,
-    amp,
-    md,
-    g,
-    speed,
-    phi,
-    G,
-    rr,
-    Gn,
-    refactor,
+    model, eta, sb, cb, klo, khi, n, wn, iq, iqd, wN, iz, izd, amp, g, speed, phi, W3, refactor
 ):
-    """Evaluate q'' (into qdd) and body accelerations (zdd), contact forces into P[k].
+    """Evaluate q'' (into wn[_QDD]) and body accelerations (wN[_ZDD]), contact forces into
+    wN[_P, k], from the modal state (wn[iq], wn[iqd]) and the body state (wN[iz], wN[izd]).
+    W3 (3, D, D), D = max(mmax, n): [0] = phi (axle on span, mode), [1] = contact matrix G,
+    [2] = modal matrix Gn (Cholesky factors kept there between calls).
 
     (sb, cb) = sin/cos(pi X_klo / l) of the first axle on the span; the others follow by the
-    fixed rotations (ax[0, k], ax[1, k]) = cos/sin(pi (x_k - x_(k-1)) / l) (X_k = X_(k-1) - (x_k -
-    x_(k-1))), which avoids trig calls.  mass, ks, cs are per-axle arrays.
+    fixed rotations (wN[_CL, k], wN[_SL, k]) = cos/sin(pi (x_k - x_(k-1)) / l) (X_k = X_(k-1) - (x_k -
+    x_(k-1))), which avoids trig calls.  mass, ks, cs are the per-axle rows _M, _KS, _CS.
     Moving masses: the contact system (I + eta M G) P = ... is m x m for m axles on the span;
     when m > n the equivalent n x n modal system (I + Phi^T M Phi) q'' = b0 + Phi^T M (g - r)
     is solved instead (Woodbury identity), so the cost is set by min(m, n).  Either matrix
     depends on t only: with refactor=False the Cholesky factor left by the previous call at the
-    same time (in G or Gn) is reused.
+    same time (in W3[1] or W3[2]) is reused.
     """
     m = khi - klo + 1
     for i in range(n):
-        qdd[i] = -md[2, i] * qd[i] - md[1, i] * q[i]
+        wn[_QDD, i] = -wn[2, i] * wn[iqd, i] - wn[1, i] * wn[iq, i]
     if m <= 0:
         return
     s1 = sb
@@ -144,7 +135,7 @@ def _rhs(
     for a in range(m):
         k = klo + a
         if a > 0:
-            s1, c1 = s1 * ax[0, k] - c1 * ax[1, k], c1 * ax[0, k] + s1 * ax[1, k]
+            s1, c1 = s1 * wN[0, k] - c1 * wN[1, k], c1 * wN[0, k] + s1 * wN[1, k]
         s = s1
         c = c1
         u = 0.0  # W(X_k)
@@ -153,45 +144,48 @@ def _rhs(
         pb = 0.0  # w(X_k).b0
         for i in range(n):
             ph = amp * s
-            dph = amp * md[0, i] * c
+            dph = amp * wn[0, i] * c
             phi[a, i] = ph
-            u += ph * q[i]
-            ud += ph * qd[i] + speed * dph * q[i]
-            r += 2.0 * speed * dph * qd[i] - speed * speed * md[0, i] * md[0, i] * ph * q[i]
-            pb += ph * qdd[i]
+            u += ph * wn[iq, i]
+            ud += ph * wn[iqd, i] + speed * dph * wn[iq, i]
+            r += (
+                2.0 * speed * dph * wn[iqd, i]
+                - speed * speed * wn[0, i] * wn[0, i] * ph * wn[iq, i]
+            )
+            pb += ph * wn[_QDD, i]
             s, c = s * c1 + c * s1, c * c1 - s * s1
         if model == MODEL_OSC:
-            f = ax[3, k] * (z[k] - u) + ax[4, k] * (zd[k] - ud)
-            P[k] = ax[2, k] * g + f
-            zdd[k] = -f / ax[2, k]
+            f = wN[3, k] * (wN[iz, k] - u) + wN[4, k] * (wN[izd, k] - ud)
+            wN[_P, k] = wN[2, k] * g + f
+            wN[_ZDD, k] = -f / wN[2, k]
         elif eta == 0.0:
-            rr[a] = ax[2, k] * g
+            wN[_RR, a] = wN[2, k] * g
         elif m > n:
-            rr[a] = ax[2, k] * (g - r)  # modal (n x n) form: P_k = M_k (g - r_k - phi_k.q'')
+            wN[_RR, a] = wN[2, k] * (g - r)  # modal (n x n) form: P_k = M_k (g - r_k - phi_k.q'')
         else:
-            rr[a] = g - (r + pb)  # contact form, scaled by 1/M_k (see below)
+            wN[_RR, a] = g - (r + pb)  # contact form, scaled by 1/M_k (see below)
     if model != MODEL_OSC and eta != 0.0 and m > n:
         if refactor:
             for i in range(n):
                 for j in range(i + 1):
                     sacc = 0.0
                     for a in range(m):
-                        sacc += ax[2, klo + a] * phi[a, i] * phi[a, j]
-                    Gn[i, j] = sacc
-                Gn[i, i] += 1.0
-            _chol(Gn, n)
+                        sacc += wN[2, klo + a] * phi[a, i] * phi[a, j]
+                    W3[2, i, j] = sacc
+                W3[2, i, i] += 1.0
+            _chol(W3[2], n)
         # right-hand side b0 + Phi^T M (g - r)  -> solve for q''
         for i in range(n):
-            sacc = qdd[i]
+            sacc = wn[_QDD, i]
             for a in range(m):
-                sacc += phi[a, i] * rr[a]
-            qdd[i] = sacc
-        _chol_solve(Gn, n, qdd)
+                sacc += phi[a, i] * wN[_RR, a]
+            wn[_QDD, i] = sacc
+        _chol_solve(W3[2], n, wn[_QDD])
         for a in range(m):
             sacc = 0.0
             for i in range(n):
-                sacc += phi[a, i] * qdd[i]
-            P[klo + a] = rr[a] - ax[2, klo + a] * sacc
+                sacc += phi[a, i] * wn[_QDD, i]
+            wN[_P, klo + a] = wN[_RR, a] - wN[2, klo + a] * sacc
         return
     if model != MODEL_OSC:
         if eta != 0.0:
@@ -203,16 +197,16 @@ def _rhs(
                         sacc = 0.0
                         for i in range(n):
                             sacc += phi[a, i] * phi[b, i]
-                        G[a, b] = sacc
-                    G[a, a] += 1.0 / ax[2, klo + a]
-                _chol(G, m)
-            _chol_solve(G, m, rr)
+                        W3[1, a, b] = sacc
+                    W3[1, a, a] += 1.0 / wN[2, klo + a]
+                _chol(W3[1], m)
+            _chol_solve(W3[1], m, wN[_RR])
         for a in range(m):
-            P[klo + a] = rr[a]
+            wN[_P, klo + a] = wN[_RR, a]
     for a in range(m):
-        pk = P[klo + a]
+        pk = wN[_P, klo + a]
         for i in range(n):
-            qdd[i] += phi[a, i] * pk
+            wn[_QDD, i] += phi[a, i] * pk
 
 
 @njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
@@ -467,43 +461,40 @@ def run(
         damp[i] = 2.0 * zeta * omega[i]
         rem = (i + 1) % 4
         wmid[i] = amp * (1.0 if rem == 1 else (-1.0 if rem == 3 else 0.0))
+    # workspaces handed to _rhs (see _KK.._RR); the names below are views into them
+    D = max(mmax, n)
+    W3 = np.empty((3, D, D))
     phi = np.empty((mmax, n))
-    # per-axle constants in one array (rows: cl, sl, mass, ks, cs) and per-mode constants in
-    # another (rows: kk, omega2, damp): every array handed to the inlined _rhs costs atomic
-    # reference-count updates at each of its four calls per step, so _rhs takes few arrays
-    ax = np.empty((5, N))
-    ax[0, 0] = 1.0
-    ax[1, 0] = 0.0
+    wn = np.zeros((_NWN, n))
+    wN = np.zeros((_NWN_AX, N))
+    wN[_CL, 0] = 1.0
+    wN[_SL, 0] = 0.0
     for k in range(1, N):
-        ax[0, k] = math.cos(math.pi * (x[k] - x[k - 1]) / span)
-        ax[1, k] = math.sin(math.pi * (x[k] - x[k - 1]) / span)
+        wN[_CL, k] = math.cos(math.pi * (x[k] - x[k - 1]) / span)
+        wN[_SL, k] = math.sin(math.pi * (x[k] - x[k - 1]) / span)
     for k in range(N):
-        ax[2, k] = mass[k]
-        ax[3, k] = ks[k]
-        ax[4, k] = cs[k]
-    md = np.empty((3, n))
+        wN[_M, k] = mass[k]
+        wN[_KS, k] = ks[k]
+        wN[_CS, k] = cs[k]
     for i in range(n):
-        md[0, i] = kk[i]
-        md[1, i] = omega2[i]
-        md[2, i] = damp[i]
-    G = np.empty((mmax, mmax))
-    Gn = np.empty((n, n))
-    rr = np.empty(mmax)
-    P = np.zeros(N)
-    q = np.zeros(n)
-    qd = np.zeros(n)
-    z = np.zeros(N)
-    zd = np.zeros(N)
-    tq = np.empty(n)
-    tv = np.empty(n)
-    tz = np.zeros(N)
-    tzd = np.zeros(N)
-    sq = np.empty(n)
-    sv = np.empty(n)
-    sz = np.zeros(N)
-    szd = np.zeros(N)
-    qdd = np.empty(n)
-    zdd = np.zeros(N)
+        wn[_KK, i] = kk[i]
+        wn[_OM2, i] = omega2[i]
+        wn[_DMP, i] = damp[i]
+    P = wN[_P]
+    q = wn[_Q]
+    qd = wn[_QD]
+    z = wN[_Z]
+    zd = wN[_ZD]
+    tq = wn[_TQ]
+    tv = wn[_TV]
+    tz = wN[_TZ]
+    tzd = wN[_TZD]
+    sq = wn[_SQ]
+    sv = wn[_SV]
+    sz = wN[_SZ]
+    szd = wN[_SZD]
+    qdd = wn[_QDD]
+    zdd = wN[_ZDD]
 
     w_max = 0.0
     w_max_nodes = 0.0
@@ -536,25 +527,20 @@ def run(
                 eta,
                 sb,
                 cb,
-                ax,
                 klo,
                 khi,
                 n,
-                q,
-                qd,
-                z,
-                zd,
-                qdd,
-                zdd,
-                P,
+                wn,
+                _Q,
+                _QD,
+                wN,
+                _Z,
+                _ZD,
                 amp,
-                md,
                 g,
                 speed,
                 phi,
-                G,
-                rr,
-                Gn,
+                W3,
                 st == 0,
             )
             wm = 0.0
@@ -619,25 +605,20 @@ def run(
                 eta,
                 sb2,
                 cb2,
-                ax,
                 klo,
                 khi,
                 n,
-                tq,
-                tv,
-                tz,
-                tzd,
-                qdd,
-                zdd,
-                P,
+                wn,
+                _TQ,
+                _TV,
+                wN,
+                _TZ,
+                _TZD,
                 amp,
-                md,
                 g,
                 speed,
                 phi,
-                G,
-                rr,
-                Gn,
+                W3,
                 True,
             )
             for i in range(n):
@@ -659,25 +640,20 @@ def run(
                 eta,
                 sb2,
                 cb2,
-                ax,
                 klo,
                 khi,
                 n,
-                tq,
-                tv,
-                tz,
-                tzd,
-                qdd,
-                zdd,
-                P,
+                wn,
+                _TQ,
+                _TV,
+                wN,
+                _TZ,
+                _TZD,
                 amp,
-                md,
                 g,
                 speed,
                 phi,
-                G,
-                rr,
-                Gn,
+                W3,
                 False,
             )
             for i in range(n):
@@ -701,25 +677,20 @@ def run(
                 eta,
                 sb4,
                 cb4,
-                ax,
                 klo,
                 khi,
                 n,
-                tq,
-                tv,
-                tz,
-                tzd,
-                qdd,
-                zdd,
-                P,
+                wn,
+                _TQ,
+                _TV,
+                wN,
+                _TZ,
+                _TZD,
                 amp,
-                md,
                 g,
                 speed,
                 phi,
-                G,
-                rr,
-                Gn,
+                W3,
                 True,
             )
             h6 = h / 6.0
