@@ -173,14 +173,14 @@ def _rhs(
                         sacc += wN[2, klo + a] * phi[a, i] * phi[a, j]
                     W3[2, i, j] = sacc
                 W3[2, i, i] += 1.0
-            _chol(W3[2], n)
+            _chol_w(W3, 2, n)
         # right-hand side b0 + Phi^T M (g - r)  -> solve for q''
         for i in range(n):
             sacc = wn[_QDD, i]
             for a in range(m):
                 sacc += phi[a, i] * wN[_RR, a]
             wn[_QDD, i] = sacc
-        _chol_solve(W3[2], n, wn[_QDD])
+        _chol_solve_w(W3, 2, n, wn, _QDD)
         for a in range(m):
             sacc = 0.0
             for i in range(n):
@@ -199,8 +199,8 @@ def _rhs(
                             sacc += phi[a, i] * phi[b, i]
                         W3[1, a, b] = sacc
                     W3[1, a, a] += 1.0 / wN[2, klo + a]
-                _chol(W3[1], m)
-            _chol_solve(W3[1], m, wN[_RR])
+                _chol_w(W3, 1, m)
+            _chol_solve_w(W3, 1, m, wN, _RR)
         for a in range(m):
             wN[_P, klo + a] = wN[_RR, a]
     for a in range(m):
@@ -238,6 +238,38 @@ def _chol_solve(G, m, rr):
         for e in range(a + 1, m):
             sacc -= G[e, a] * rr[e]
         rr[a] = sacc / G[a, a]
+
+
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
+def _chol_w(W, sl, m):
+    """_chol on the matrix W[sl] of a workspace (indexed in place: no view, whose creation
+    would cost reference counting at every call from the inlined _rhs)."""
+    for a in range(m):
+        sacc = W[sl, a, a]
+        for e in range(a):
+            sacc -= W[sl, a, e] * W[sl, a, e]
+        d = math.sqrt(sacc)
+        W[sl, a, a] = d
+        for b in range(a + 1, m):
+            s2 = W[sl, b, a]
+            for e in range(a):
+                s2 -= W[sl, b, e] * W[sl, a, e]
+            W[sl, b, a] = s2 / d
+
+
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
+def _chol_solve_w(W, sl, m, V, row):
+    """_chol_solve with the factor W[sl] and the right-hand side V[row] (in place)."""
+    for a in range(m):
+        sacc = V[row, a]
+        for e in range(a):
+            sacc -= W[sl, a, e] * V[row, e]
+        V[row, a] = sacc / W[sl, a, a]
+    for a in range(m - 1, -1, -1):
+        sacc = V[row, a]
+        for e in range(a + 1, m):
+            sacc -= W[sl, e, a] * V[row, e]
+        V[row, a] = sacc / W[sl, a, a]
 
 
 @njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
@@ -568,7 +600,9 @@ def run(
                     abuf[e] = abuf[e + 1]
                 abuf[4] = am
                 nbuf += 1
-                acc_max = _acc_refine(abuf, nbuf, st == nst, acc_max)
+                acc_max = _acc_refine5(
+                    abuf[0], abuf[1], abuf[2], abuf[3], abuf[4], nbuf, st == nst, acc_max
+                )
                 for k in range(klo, khi + 1):
                     if P[k] < c_min:
                         c_min = P[k]
