@@ -18,7 +18,25 @@ from typing import Any
 from calc.equations import Formula
 from calc.models import WorkingStep
 
-__all__ = ["equation_parts", "latex_number", "substitute", "working_step"]
+__all__ = ["equation_parts", "latex_number", "sig_parts", "substitute", "working_step"]
+
+
+def sig_parts(x: float, sig: int) -> tuple[str, int | None]:
+    """Mantissa text of ``x`` with ``sig`` significant figures and its power of ten (None when
+    printed without one, for 1e-3 <= |x| < 1e5); rounding that carries into a new digit keeps
+    ``sig`` figures (9.9996 -> 10.00). The one rounding rule of the note's numbers, LaTeX and text.
+    """
+    if x == 0.0:
+        return "0", None
+    e = math.floor(math.log10(abs(x)))
+    if -3 <= e < 5:
+        decimals = max(sig - 1 - e, 0)
+        s = f"{x:.{decimals}f}"
+        if len(s.replace("-", "").replace(".", "").lstrip("0")) > sig and decimals > 0:
+            s = f"{x:.{decimals - 1}f}"
+        return s, None
+    mant, _, ex = f"{x:.{sig - 1}e}".partition("e")
+    return mant, int(ex)
 
 
 def latex_number(x: float | int, sig: int = 4, *, trim: bool = False) -> str:
@@ -38,17 +56,7 @@ def latex_number(x: float | int, sig: int = 4, *, trim: bool = False) -> str:
     x = float(x)
     if x.is_integer() and abs(x) < 1e5:
         return str(int(x))
-    e = math.floor(math.log10(abs(x)))
-    if -3 <= e < 5:
-        decimals = max(sig - 1 - e, 0)
-        s = f"{x:.{decimals}f}"
-        # rounding may add a digit (9.9996 -> 10.000): one decimal fewer
-        if len(s.replace("-", "").replace(".", "").lstrip("0")) > sig and decimals > 0:
-            s = f"{x:.{decimals - 1}f}"
-        exp = None
-    else:
-        mant, _, ex = f"{x:.{sig - 1}e}".partition("e")
-        s, exp = mant, int(ex)
+    s, exp = sig_parts(x, sig)
     if trim and "." in s:
         s = s.rstrip("0").rstrip(".")
     return s if exp is None else rf"{s}\times10^{{{exp}}}"

@@ -357,6 +357,17 @@ def G_DER(positions, loads, wavelength, zeta: float):
     return _out(out, wavelength)
 
 
+def _speed_wavelengths(span: float, m: float, f0: float, speed) -> np.ndarray:
+    """lambda = v / f0 [m] of the speeds (1-D), after checking the DER/LIR arguments."""
+    _positive("span", span)
+    _positive("m", m)
+    _positive("f0", f0)
+    v = np.atleast_1d(np.asarray(speed, dtype=float))
+    if not np.all(np.isfinite(v) & (v > 0)):
+        raise ValueError("speeds must be positive and finite")
+    return v / f0
+
+
 def a_max_DER(positions, loads, span: float, m: float, f0: float, zeta: float, speed):
     """DER peak deck acceleration a_max = 4/(pi m) A(L/lambda) G(lambda) [m/s^2], [EN-AE].
 
@@ -366,13 +377,7 @@ def a_max_DER(positions, loads, span: float, m: float, f0: float, zeta: float, s
     undamped force it gives exactly w0^2 x the mode-1 free-vibration amplitude left at midspan
     (Duhamel's integral, tests/test_signature.py).
     """
-    _positive("span", span)
-    _positive("m", m)
-    _positive("f0", f0)
-    v = np.atleast_1d(np.asarray(speed, dtype=float))
-    if not np.all(np.isfinite(v) & (v > 0)):
-        raise ValueError("speeds must be positive and finite")
-    lam = v / f0
+    lam = _speed_wavelengths(span, m, f0, speed)
     a = 4.0 / (math.pi * m) * A_DER(span / lam) * G_DER(positions, loads, lam, zeta)
     return _out(np.atleast_1d(a), speed)
 
@@ -433,12 +438,6 @@ def a_max_LIR(positions, loads, span: float, m: float, f0: float, zeta: float, s
     (unverified against the standard's text); for one undamped force it agrees exactly with DER
     and with Duhamel's integral (tests/test_signature.py).
     """
-    _positive("span", span)
-    _positive("m", m)
-    _positive("f0", f0)
-    v = np.atleast_1d(np.asarray(speed, dtype=float))
-    if not np.all(np.isfinite(v) & (v > 0)):
-        raise ValueError("speeds must be positive and finite")
-    lam = v / f0
+    lam = _speed_wavelengths(span, m, f0, speed)
     a = 2.0 / (m * span) * A_LIR(lam / (2.0 * span), zeta) * G_LIR(positions, loads, lam, zeta)
     return _out(np.atleast_1d(a), speed)

@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 
 from calc.formulas import latex_number
+from calc.formulas import sig_parts as _sig_parts
 
 __all__ = [
     "fmt_alpha",
@@ -68,23 +69,6 @@ def fmt_daf(d: float | None) -> str:
 def fmt_pct(p: float | None) -> str:
     """Percentage with 2 decimals (no % sign)."""
     return fmt_fixed(p, 2)
-
-
-def _sig_parts(x: float, sig: int) -> tuple[str, int | None]:
-    """Mantissa text and exponent (None when printed without exponent)."""
-    if x == 0.0:
-        return "0", None
-    e = math.floor(math.log10(abs(x)))
-    if -3 <= e < 5:
-        decimals = max(sig - 1 - e, 0)
-        s = f"{x:.{decimals}f}"
-        # rounding may add a digit (9.9996 -> 10.000); recompute once
-        if len(s.replace("-", "").replace(".", "").lstrip("0")) > sig and decimals > 0:
-            s = f"{x:.{decimals - 1}f}"
-        return s, None
-    m = f"{x:.{sig - 1}e}"
-    mant, exp = m.split("e")
-    return mant, int(exp)
 
 
 def fmt_sig(x: float | None, sig: int = 4) -> str:
