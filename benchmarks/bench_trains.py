@@ -10,11 +10,13 @@ Prints, all measured in this one run:
   long-passage step rule), total and per model, with its accuracy: DAF and peak acceleration
   against a reference run (forces: 4x denser sampling; masses: 4x the RK4 steps, on a subset);
 * the moving masses again at steps_per_period=48 (acceleration converged to 1e-4);
-* the same passages through the pre-change paths (fixed-step RK4 at 24 steps per period for
-  both models, solver.core._legacy_rk4) with their accuracy against the same references, and the
-  speed ratio new/old, in wall time (default threads) and in single-thread CPU time (the
-  machine may be shared: CPU time is the steadier figure).
-``--quick`` uses every 4th speed (for a smoke run).
+* the same passages through the kernel as it was when the real-train work began (commit
+  8191338, benchmarks/_kernel_8191338.py: fixed-step RK4 at 24 steps per period for both models,
+  one call per speed; generalised only to arbitrary axle positions, at the same cost per step),
+  with its accuracy against the same references, and the speed ratio old/new, in wall time
+  (default threads) and in single-thread CPU time (the machine may be shared: CPU time is the
+  steadier figure).
+``--quick`` uses every 4th speed (for a smoke run); ``--no-cold`` skips the cold-compile run.
 """
 
 from __future__ import annotations
@@ -31,11 +33,15 @@ import numpy as np
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 sys.path.insert(0, ROOT)
 sys.path.insert(0, os.path.join(ROOT, "tests"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
+import _kernel_8191338 as _OLD  # noqa: E402
 from _solver_trains import hslm_a  # noqa: E402
 
 import solver  # noqa: E402
 from solver import core  # noqa: E402
+
+_DUMMY = (np.empty(1), np.empty(1), np.empty(1), np.empty((1, 1)), np.empty((1, 1)))
 
 G = 9.80665
 L, RHOA, F1 = 20.0, 15000.0, 5.0
@@ -91,67 +97,53 @@ def cpu_one_thread(fn):
     return time.thread_time() - t
 
 
-def run_legacy(speeds, model, trains=TRAINS):
-    """Pre-change fixed-step RK4 at 24 steps/period: {train: (daf, acc)} and the wall time.
+def _old_args(i):
+    """Arguments of the 8191338 kernel for HSLM-A{i}: its own setup (omega_i = (i pi/l)^2
+    sqrt(EI/rhoA), h = T_3 / 24, one mass for all axles - every HSLM-A axle has the same load)."""
+    x, p = TRAINS[i]
+    p = np.atleast_1d(np.asarray(p, dtype=float))
+    if not np.all(p == p[0]):
+        raise SystemExit(f"HSLM-A{i}: unequal axle loads; the 8191338 kernel takes one mass")
+    omega = np.array([((j + 1) * math.pi / L) ** 2 * math.sqrt(EI / RHOA) for j in range(3)])
+    h = 2.0 * math.pi / omega[-1] / 24
+    return np.ascontiguousarray(x, dtype=float), omega, float(p[0]) / G, h
 
-    Speeds are split over the same number of threads as the new path uses."""
+
+def _old_one(model, args, v):
+    x, omega, mass, h = args
+    return _OLD.run(model, 3, x, L, RHOA, omega, 0.0, mass, G, v, 0.0, 0.0, h, 0.0, False, *_DUMMY)
+
+
+def run_legacy(speeds, model, trains=TRAINS):
+    """The 8191338 kernel (benchmarks/_kernel_8191338.py) on the same passages, called as its
+    solver.core did: one call per speed, speeds interleaved over the default number of threads.
+    Returns {train: (daf, acc)} and the wall time."""
     from concurrent.futures import ThreadPoolExecutor
 
+    code = _OLD.MODEL_FORCE if model == "force" else _OLD.MODEL_MASS
     nth = core._n_threads()
     out = {}
     t = time.perf_counter()
-    for i in trains:
-        k = kw(i)
-        s = core._setup(
-            k["EI"],
-            k["rhoA"],
-            k["span"],
-            None,
-            None,
-            None,
-            k["axle_positions"],
-            k["axle_masses"],
-            model,
-            3,
-            0.0,
-            24,
-            None,
-            0.0,
-            G,
-        )
-        w = np.empty(speeds.size)
-        a = np.empty(speeds.size)
+    with ThreadPoolExecutor(nth) as pool:
+        for i in trains:
+            args = _old_args(i)
+            w = np.empty(speeds.size)
+            a = np.empty(speeds.size)
 
-        def part(j, s=s, w=w, a=a):
-            for m in range(j, speeds.size, nth):
-                w[m], a[m], _ = core._legacy_rk4(s, float(speeds[m]))
+            def part(j, args=args, w=w, a=a):
+                for m in range(j, speeds.size, nth):
+                    w[m], a[m], _, _ = _old_one(code, args, float(speeds[m]))
 
-        with ThreadPoolExecutor(nth) as pool:
             list(pool.map(part, range(nth)))
-        out[i] = (w / s.w_stat, a)
+            x, omega, mass, h = args
+            out[i] = (w / (mass * G * L**3 / (48.0 * EI)), a)
     return out, time.perf_counter() - t
 
 
 def legacy_serial(i, speeds, model):
-    k = kw(i)
-    s = core._setup(
-        k["EI"],
-        k["rhoA"],
-        k["span"],
-        None,
-        None,
-        None,
-        k["axle_positions"],
-        k["axle_masses"],
-        model,
-        3,
-        0.0,
-        24,
-        None,
-        0.0,
-        G,
-    )
-    return [core._legacy_rk4(s, float(v)) for v in speeds]
+    code = _OLD.MODEL_FORCE if model == "force" else _OLD.MODEL_MASS
+    args = _old_args(i)
+    return [_old_one(code, args, float(v)) for v in speeds]
 
 
 def err(a, b):
@@ -168,10 +160,12 @@ def main():
         f"{max(x.size for x, _ in TRAINS.values())} axles) x {speeds.size} speeds "
         f"({speeds[0]:.2f}-{speeds[-1]:.2f} m/s), span {L} m, f_1 = {F1} Hz, 3 modes"
     )
-    print(f"cold compile (empty NUMBA_CACHE_DIR, subprocess): {cold_compile()}")
+    if "--no-cold" not in sys.argv:
+        print(f"cold compile (empty NUMBA_CACHE_DIR, subprocess): {cold_compile()}")
     run_new(speeds[:2], "force")  # warm (cache load)
     run_new(speeds[:2], "mass")
     run_legacy(speeds[:2], "force", trains=[1])
+    run_legacy(speeds[:2], "mass", trains=[1])
 
     f_new, t_f = run_new(speeds, "force")
     m_new, t_m = run_new(speeds, "mass")
@@ -217,7 +211,7 @@ def main():
     f_old, t_fo = run_legacy(speeds, "force")
     m_old, t_mo = run_legacy(speeds, "mass")
     print(
-        f"OLD  workload (fixed-step RK4, 24 steps/period): forces {t_fo:.2f} s + masses "
+        f"OLD  workload (kernel of 8191338, fixed-step RK4, 24 steps/period): forces {t_fo:.2f} s + masses "
         f"{t_mo:.2f} s = {t_fo + t_mo:.2f} s"
     )
     e_ofd = max(err(f_old[i][0], f_ref[i].daf) for i in TRAINS)

@@ -2,7 +2,8 @@
 
 run: fixed-step RK4, one speed (masses, oscillators; forces for the benchmark's old path).
 run_force: moving forces, exact per-mode one-step maps.  run_mass_batch: moving masses, several
-speeds in lock-step in distance, modal-matrix form (Eq. 9-17) shared per stage position.
+speeds in lock-step in distance, modal-matrix form (Eq. 9-17) shared per stage position, stepped by
+Butcher's 7-stage 6th-order Runge-Kutta method.
 
 Sign convention inside the kernels is the public one: modal coordinates q_i are such that
 W(x, t) = sum_i q_i(t) w_i(x) is the deflection positive DOWNWARD.  The paper (Eq. 1-22) uses
@@ -35,6 +36,30 @@ from numba import njit
 MODEL_FORCE = 0
 MODEL_MASS = 1
 MODEL_OSC = 2
+
+#: Butcher's explicit 7-stage Runge-Kutta method of order 6 (J. C. Butcher, "On Runge-Kutta
+#: processes of high order", J. Austral. Math. Soc. 4 (1964) 179-194; also in his "Numerical
+#: Methods for Ordinary Differential Equations", Wiley): nodes c, matrix a (strictly lower), weights
+#: b.  Its order is checked in tests/test_solver_convergence.py (error ratio 2^6 on halving).
+_RK6_C = np.array([0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0 / 3.0, 0.5, 0.5, 1.0])
+_RK6_A = np.array(
+    [
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [1.0 / 3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 2.0 / 3.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [1.0 / 12.0, 1.0 / 3.0, -1.0 / 12.0, 0.0, 0.0, 0.0, 0.0],
+        [-1.0 / 16.0, 9.0 / 8.0, -3.0 / 16.0, -3.0 / 8.0, 0.0, 0.0, 0.0],
+        [0.0, 9.0 / 8.0, -3.0 / 8.0, -3.0 / 4.0, 0.5, 0.0, 0.0],
+        [9.0 / 44.0, -9.0 / 11.0, 63.0 / 44.0, 18.0 / 11.0, 0.0, -16.0 / 11.0, 0.0],
+    ]
+)
+_RK6_B = np.array(
+    [11.0 / 120.0, 0.0, 27.0 / 40.0, 27.0 / 40.0, -4.0 / 15.0, -4.0 / 15.0, 11.0 / 120.0]
+)
+#: shape set of each stage in run_mass_batch (0: end of step / node, 1: 1/3, 2: 1/2, 3: 2/3) and
+#: the position of sets 1..3 in the step
+_RK6_SET = np.array([0, 1, 3, 1, 2, 2, 0])
+_RK6_POS = np.array([1.0, 1.0 / 3.0, 0.5, 2.0 / 3.0])
 
 
 @njit(cache=True)
@@ -1000,11 +1025,11 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
 
     All speeds step through the same positions s = v t of the leading axle (pieces between the
     entry/exit distances x_k and x_k + l, steps <= ds_target), so the mode shapes at the axles and
-    the modal matrices of Eq. (10)-(17) with their Cholesky factor are computed once per RK4
-    stage position for the whole batch; each speed then advances by classical RK4 in time with
-    h = ds / v (the paper's M q'' + C q' + K q = F form, K = v^2 x the A k^2 term).  State arrays
+    the modal matrices of Eq. (10)-(17) with their Cholesky factor are computed once per stage
+    position for the whole batch; each speed then advances by Butcher's 6th-order method
+    (_RK6_A/_RK6_B; stage positions 0, 1/3, 1/2, 2/3, 1 of the step) in time with h = ds / v (the paper's M q'' + C q' + K q = F form, K = v^2 x the A k^2 term).  State arrays
     are (n, G) with the speeds innermost, so the per-speed arithmetic vectorises.  ds_target
-    must be <= v h_target(v) for every speed of the batch (solver.core picks it).
+    must be <= the distance step every speed of the batch needs (solver.core's ds_batch).
     """
     G = speeds.shape[0]
     s_a, s_b, ns, klo_a, khi_a, n_forced = pieces(x, span, 1.0, ds_target, 0.0)
@@ -1024,18 +1049,13 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
         damp[i] = 2.0 * zeta * omega[i]
         rem = (i + 1) % 4
         wmid[i] = amp * (1.0 if rem == 1 else (-1.0 if rem == 3 else 0.0))
-    phi0 = np.empty((mmax, n))
-    dphi0 = np.empty((mmax, n))
-    phi1 = np.empty((mmax, n))
-    dphi1 = np.empty((mmax, n))
-    A0 = np.empty((n, n))
-    C0 = np.empty((n, n))
-    F0 = np.empty(n)
-    L0 = np.empty((n, n))
-    A1 = np.empty((n, n))
-    C1 = np.empty((n, n))
-    F1 = np.empty(n)
-    L1 = np.empty((n, n))
+    # shape sets: 0 = node / end of step, 1..3 = positions 1/3, 1/2, 2/3 of the step
+    phi0 = np.empty((4, mmax, n))
+    dphi0 = np.empty((4, mmax, n))
+    A0 = np.empty((4, n, n))
+    C0 = np.empty((4, n, n))
+    F0 = np.empty((4, n))
+    L0 = np.empty((4, n, n))
     v = np.empty(G)
     v2 = np.empty(G)
     for b in range(G):
@@ -1045,11 +1065,10 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
     q = np.zeros((n, G))
     qd = np.zeros((n, G))
     qdd = np.zeros((n, G))
-    k1 = np.empty((n, G))
+    KV = np.empty((7, n, G))  # stage velocities
+    KA = np.empty((7, n, G))  # stage accelerations
     tq = np.empty((n, G))
     tv = np.empty((n, G))
-    sq = np.empty((n, G))
-    sv = np.empty((n, G))
     wm = np.empty(G)
     wd = np.empty(G)
     am = np.empty(G)
@@ -1070,11 +1089,13 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
         for b in range(G):
             hh[b] = ds / v[b]
         nbuf = 0
-        _shapes_at(s_a[p], x, klo, khi, n, amp, kk, mass, g, phi0, dphi0, A0, C0, F0, L0)
+        _shapes_at(
+            s_a[p], x, klo, khi, n, amp, kk, mass, g, phi0[0], dphi0[0], A0[0], C0[0], F0[0], L0[0]
+        )
         for st in range(nst + 1):
             s = s_a[p] + st * ds
             # node outputs (stage 1 of the next step) for every speed
-            _batch_rhs(n, G, v, v2, q, qd, qdd, omega2, damp, A0, C0, F0, L0)
+            _batch_rhs(n, G, v, v2, q, qd, qdd, omega2, damp, A0[0], C0[0], F0[0], L0[0])
             for b in range(G):
                 wm[b] = 0.0
                 wd[b] = 0.0
@@ -1120,8 +1141,8 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
                 for b in range(G):
                     wdd[b] = 0.0
                 for i in range(n):
-                    p0 = phi0[a, i]
-                    d0 = 2.0 * dphi0[a, i]
+                    p0 = phi0[0, a, i]
+                    d0 = 2.0 * dphi0[0, a, i]
                     pk2 = p0 * kk2[i]
                     for b in range(G):
                         wdd[b] += p0 * qdd[i, b] - v2[b] * pk2 * q[i, b] + v[b] * d0 * qd[i, b]
@@ -1136,36 +1157,85 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
             if st == nst:
                 break
             node += 1
-            _shapes_at(s + 0.5 * ds, x, klo, khi, n, amp, kk, mass, g, phi1, dphi1, A1, C1, F1, L1)
-            # the end position overwrites the start's (its node outputs are done)
-            _shapes_at(s + ds, x, klo, khi, n, amp, kk, mass, g, phi0, dphi0, A0, C0, F0, L0)
+            # 6th-order step (Butcher's 7-stage method, stage positions 0, 1/3, 2/3, 1/3, 1/2,
+            # 1/2, 1 of the step): shapes at 1/3, 1/2, 2/3 into sets 1-3; the end position
+            # overwrites set 0 (the node's outputs and stage 1 = qdd are done)
+            for j in range(1, 4):
+                _shapes_at(
+                    s + _RK6_POS[j] * ds,
+                    x,
+                    klo,
+                    khi,
+                    n,
+                    amp,
+                    kk,
+                    mass,
+                    g,
+                    phi0[j],
+                    dphi0[j],
+                    A0[j],
+                    C0[j],
+                    F0[j],
+                    L0[j],
+                )
+            _shapes_at(
+                s + ds,
+                x,
+                klo,
+                khi,
+                n,
+                amp,
+                kk,
+                mass,
+                g,
+                phi0[0],
+                dphi0[0],
+                A0[0],
+                C0[0],
+                F0[0],
+                L0[0],
+            )
             for i in range(n):
                 for b in range(G):
-                    h2 = 0.5 * hh[b]
-                    sq[i, b] = qd[i, b]
-                    sv[i, b] = qdd[i, b]
-                    tq[i, b] = q[i, b] + h2 * qd[i, b]
-                    tv[i, b] = qd[i, b] + h2 * qdd[i, b]
-            _batch_rhs(n, G, v, v2, tq, tv, k1, omega2, damp, A1, C1, F1, L1)
+                    KV[0, i, b] = qd[i, b]
+                    KA[0, i, b] = qdd[i, b]
+            for j in range(1, 7):
+                for i in range(n):
+                    for b in range(G):
+                        tq[i, b] = 0.0
+                        tv[i, b] = 0.0
+                for e in range(j):
+                    c = _RK6_A[j, e]
+                    if c == 0.0:
+                        continue
+                    for i in range(n):
+                        for b in range(G):
+                            tq[i, b] += c * KV[e, i, b]
+                            tv[i, b] += c * KA[e, i, b]
+                for i in range(n):
+                    for b in range(G):
+                        h = hh[b]
+                        tq[i, b] = q[i, b] + h * tq[i, b]
+                        KV[j, i, b] = qd[i, b] + h * tv[i, b]
+                ps = _RK6_SET[j]
+                _batch_rhs(
+                    n, G, v, v2, tq, KV[j], KA[j], omega2, damp, A0[ps], C0[ps], F0[ps], L0[ps]
+                )
             for i in range(n):
                 for b in range(G):
-                    h2 = 0.5 * hh[b]
-                    sq[i, b] += 2.0 * tv[i, b]
-                    sv[i, b] += 2.0 * k1[i, b]
-                    tq[i, b] = q[i, b] + h2 * tv[i, b]
-                    tv[i, b] = qd[i, b] + h2 * k1[i, b]
-            _batch_rhs(n, G, v, v2, tq, tv, k1, omega2, damp, A1, C1, F1, L1)
+                    tq[i, b] = 0.0
+                    tv[i, b] = 0.0
+            for e in range(7):
+                c = _RK6_B[e]
+                if c == 0.0:
+                    continue
+                for i in range(n):
+                    for b in range(G):
+                        tq[i, b] += c * KV[e, i, b]
+                        tv[i, b] += c * KA[e, i, b]
             for i in range(n):
                 for b in range(G):
                     h = hh[b]
-                    sq[i, b] += 2.0 * tv[i, b]
-                    sv[i, b] += 2.0 * k1[i, b]
-                    tq[i, b] = q[i, b] + h * tv[i, b]
-                    tv[i, b] = qd[i, b] + h * k1[i, b]
-            _batch_rhs(n, G, v, v2, tq, tv, k1, omega2, damp, A0, C0, F0, L0)
-            for i in range(n):
-                for b in range(G):
-                    h6 = hh[b] / 6.0
-                    q[i, b] += h6 * (sq[i, b] + tv[i, b])
-                    qd[i, b] += h6 * (sv[i, b] + k1[i, b])
+                    q[i, b] += h * tq[i, b]
+                    qd[i, b] += h * tv[i, b]
     return w_max, acc_max, c_min

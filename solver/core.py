@@ -27,10 +27,12 @@ highest mode included (or of the suspension, if faster).
   one-step maps, no truncation error; the step only sets the sampling).
 * Masses and oscillators: classical RK4; for long passages the steps per period grow with the
   number of periods (_rk4_steps_per_period) to keep the DAF error < 1e-4.  Moving-mass sweeps
-  run speeds in lock-step batches stepping in distance (shared shapes and modal matrices).
+  run speeds in lock-step batches stepping in distance (shared shapes and modal matrices) with
+  Butcher's 6th-order 7-stage method at 2/3 of the steps (_rk6_steps_per_period): DAF and peak
+  acceleration within 1e-4 of 4x the steps (RK4 at 24 steps: acceleration off by up to 1.3e-3).
 The DAF maximum between nodes is refined with the cubic Hermite interpolant through (w_mid,
 dw_mid/dt); the acceleration peak with (acc, jerk) for forces and a quartic through 5 nodes for
-the RK4 models; contact_min is taken at nodes.
+the RK models; contact_min is taken at nodes.
 """
 
 from __future__ import annotations
@@ -317,6 +319,12 @@ class _Setup:
             spp = _rk4_steps_per_period(spp, self.omega_top, self.passage_time(speed))
         return 2.0 * math.pi / self.omega_top / spp
 
+    def ds_batch(self, speed):
+        """Distance step (m) the 6th-order lock-step kernel (moving masses in sweeps) needs at
+        ``speed``: v T_top / spp6 with spp6 = _rk6_steps_per_period(self.spp, ...)."""
+        spp = _rk6_steps_per_period(self.spp, self.omega_top, self.passage_time(speed))
+        return speed * 2.0 * math.pi / self.omega_top / spp
+
     def passage_time(self, speed):
         return (self.length + self.span) / speed
 
@@ -347,6 +355,28 @@ def _rk4_steps_per_period(spp, omega_top, t_pass):
     if n_p <= RK4_REF_PERIODS:
         return spp
     return int(math.ceil(spp * (n_p / RK4_REF_PERIODS) ** 0.25))
+
+
+#: The 6th-order lock-step kernel takes this fraction of the RK4 steps per period: at the default
+#: (24 -> 16) it is more accurate than RK4 at 24, DAF and peak acceleration within 1e-4 of a
+#: 4x-step reference on the HSLM-A design workload (benchmarks/bench_trains.py), at about the
+#: cost of RK4 at 24 (7 stages instead of 4, 2/3 of the steps).
+RK6_STEP_FRACTION = 2.0 / 3.0
+
+
+def _rk6_steps_per_period(spp, omega_top, t_pass):
+    """Steps per period of the top mode for the 6th-order lock-step kernel (run_mass_batch).
+
+    RK6_STEP_FRACTION of the RK4 count (at least 8), raised on long passages as in
+    :func:`_rk4_steps_per_period` but with the 6th-order rule: the phase error per period falls
+    as spp^-6, so n_p / spp^6 is held at RK4_REF_PERIODS / spp^6 and
+    spp_eff = spp6 * max(1, n_p / RK4_REF_PERIODS)^(1/6).
+    """
+    spp6 = max(8, int(math.ceil(spp * RK6_STEP_FRACTION - 1e-9)))
+    n_p = t_pass * omega_top / (2.0 * math.pi)
+    if n_p <= RK4_REF_PERIODS:
+        return spp6
+    return int(math.ceil(spp6 * (n_p / RK4_REF_PERIODS) ** (1.0 / 6.0)))
 
 
 def _setup(
@@ -491,36 +521,6 @@ def _one(s, v, h, tail=0.0, store=False, keep=False, t=_D1, w=_D1, a=_D1, p=_D2,
         z,
     )
     return wmax, amax, cmin
-
-
-def _legacy_rk4(s, v):
-    """(w_max, acc_max, contact_min) by fixed-step RK4 at h = T_top / s.spp for any model: the
-    pre-change paths (moving forces before the exact solver; masses before the long-passage step
-    rule).  Private; kept so that benchmarks/bench_trains.py can time old and new in one run."""
-    h = 2.0 * math.pi / s.omega_top / s.spp
-    return _k.run(
-        s.code,
-        s.n,
-        s.x,
-        s.span,
-        s.rhoA,
-        s.omega,
-        s.zeta,
-        s.masses,
-        s.g,
-        v,
-        s.ks,
-        s.cs,
-        h,
-        0.0,
-        False,
-        False,
-        _D1,
-        _D1,
-        _D1,
-        _D2,
-        _D2,
-    )[:3]
 
 
 # --------------------------------------------------------------------------- public API
@@ -684,7 +684,7 @@ def _run_speeds(s, flat, workers=None):
 
         def do(idx):
             v = np.ascontiguousarray(flat[idx])
-            ds = min(float(u) * s.h_target(float(u)) for u in v)
+            ds = min(s.ds_batch(float(u)) for u in v)
             w_, a_, c_ = _k.run_mass_batch(
                 s.n, s.x, s.span, s.rhoA, s.omega, s.zeta, s.masses, s.g, v, ds
             )

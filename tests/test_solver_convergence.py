@@ -77,3 +77,65 @@ def test_long_train_moving_mass_daf_converged_to_1e4(name, kw, v):
     err = np.max(np.abs(d1 / d4 - 1.0))
     print(f"{name}: max DAF error vs 4x steps = {err:.2e}")
     assert err < 1e-4
+
+
+def _rk_integrate(f, y0, t1, nsteps, a, b, c):
+    """Explicit RK with tableau (a, b, c) in plain numpy, written here for the test."""
+    h = t1 / nsteps
+    y = np.array(y0, dtype=float)
+    t = 0.0
+    for _ in range(nsteps):
+        k = []
+        for j in range(len(b)):
+            yj = y + h * sum(a[j][e] * k[e] for e in range(j))
+            k.append(f(t + c[j] * h, yj))
+        y = y + h * sum(bj * kj for bj, kj in zip(b, k, strict=True))
+        t += h
+    return y
+
+
+# Test problems with exact solutions (non-autonomous, nonlinear, and a linear oscillator with a
+# time-varying frequency like the moving-mass system):
+#   y' = cos(t) y                                  -> y = exp(sin t)
+#   y' = -2 t y^2                                  -> y = 1 / (1 + t^2)
+#   y' = (1 + t) [[0, 1], [-1, 0]] y, y(0) = (0, 1) -> y = (sin th, cos th), th = t + t^2 / 2
+_PROBLEMS = [
+    (lambda t, y: np.cos(t) * y, [1.0], 2.0, lambda t: np.array([math.exp(math.sin(t))])),
+    (lambda t, y: -2.0 * t * y * y, [1.0], 2.0, lambda t: np.array([1.0 / (1.0 + t * t)])),
+    (
+        lambda t, y: (1.0 + t) * np.array([y[1], -y[0]]),
+        [0.0, 1.0],
+        3.0,
+        lambda t: np.array([math.sin(t + t * t / 2), math.cos(t + t * t / 2)]),
+    ),
+]
+
+
+@pytest.mark.parametrize("k", range(len(_PROBLEMS)))
+def test_lock_step_kernel_tableau_is_sixth_order(k):
+    # the moving-mass sweep kernel's 7-stage method (solver._kernel._RK6_*): the error must fall
+    # by 2^6 = 64 when the step halves (a wrong coefficient drops the order to <= 5: ratio <= 32)
+    from solver import _kernel
+
+    f, y0, t1, exact = _PROBLEMS[k]
+    a, b, c = _kernel._RK6_A.tolist(), _kernel._RK6_B.tolist(), _kernel._RK6_C.tolist()
+    assert np.allclose(np.sum(_kernel._RK6_A, axis=1), c)
+    errs = [np.max(np.abs(_rk_integrate(f, y0, t1, n, a, b, c) - exact(t1))) for n in (20, 40)]
+    order = math.log2(errs[0] / errs[1])
+    print(f"problem {k}: errors {errs[0]:.2e}, {errs[1]:.2e}, observed order {order:.2f}")
+    assert order > 5.6
+
+
+@pytest.mark.parametrize(("name", "kw", "v"), LONG, ids=[c[0] for c in LONG])
+def test_moving_mass_sweep_acceleration_converged_to_1e4(name, kw, v):
+    # the lock-step sweep kernel (6th order) at the default steps: peak midspan acceleration and
+    # DAF within 1e-4 of 4x the steps (with RK4 at 24 steps the acceleration was off by 1.3e-3)
+    from solver import sweep
+
+    r1 = sweep(**kw, speeds=v, model="mass")
+    r4 = sweep(**kw, speeds=v, model="mass", steps_per_period=4 * DEFAULT_STEPS_PER_PERIOD)
+    ea = np.max(np.abs(r1.acc_max / r4.acc_max - 1.0))
+    ed = np.max(np.abs(r1.daf / r4.daf - 1.0))
+    print(f"{name}: acceleration error {ea:.2e}, DAF error {ed:.2e} vs 4x steps")
+    assert ea < 1e-4
+    assert ed < 1e-4
