@@ -334,6 +334,79 @@ def _hermite_max(w0, d0, w1, d1, h):
     return best
 
 
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, inline="always")
+def _h5(f0, d0, e0, f1, d1, e1, u):
+    """Quintic Hermite interpolant on [0, 1] and its first two derivatives at u, from the values
+    f, first derivatives d and second derivatives e at both ends (all per unit u)."""
+    u2 = u * u
+    u3 = u2 * u
+    u4 = u3 * u
+    u5 = u4 * u
+    p = (
+        f0 * (1.0 - 10.0 * u3 + 15.0 * u4 - 6.0 * u5)
+        + d0 * (u - 6.0 * u3 + 8.0 * u4 - 3.0 * u5)
+        + e0 * 0.5 * (u2 - 3.0 * u3 + 3.0 * u4 - u5)
+        + f1 * (10.0 * u3 - 15.0 * u4 + 6.0 * u5)
+        + d1 * (-4.0 * u3 + 7.0 * u4 - 3.0 * u5)
+        + e1 * 0.5 * (u3 - 2.0 * u4 + u5)
+    )
+    dp = (
+        f0 * (-30.0 * u2 + 60.0 * u3 - 30.0 * u4)
+        + d0 * (1.0 - 18.0 * u2 + 32.0 * u3 - 15.0 * u4)
+        + e0 * 0.5 * (2.0 * u - 9.0 * u2 + 12.0 * u3 - 5.0 * u4)
+        + f1 * (30.0 * u2 - 60.0 * u3 + 30.0 * u4)
+        + d1 * (-12.0 * u2 + 28.0 * u3 - 15.0 * u4)
+        + e1 * 0.5 * (3.0 * u2 - 8.0 * u3 + 5.0 * u4)
+    )
+    ddp = (
+        f0 * (-60.0 * u + 180.0 * u2 - 120.0 * u3)
+        + d0 * (-36.0 * u + 96.0 * u2 - 60.0 * u3)
+        + e0 * 0.5 * (2.0 - 18.0 * u + 36.0 * u2 - 20.0 * u3)
+        + f1 * (60.0 * u - 180.0 * u2 + 120.0 * u3)
+        + d1 * (-24.0 * u + 84.0 * u2 - 60.0 * u3)
+        + e1 * 0.5 * (6.0 * u - 24.0 * u2 + 20.0 * u3)
+    )
+    return p, dp, ddp
+
+
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
+def _hermite5_max(f0, d0, e0, f1, d1, e1, h):
+    """Max on one step of the quintic Hermite interpolant through (f, df/dt, d2f/dt2) at both
+    ends, for a step where df/dt falls from d0 > 0 to d1 <= 0 (an interior maximum).
+
+    Interpolation error for a sinusoid of angular frequency w: <= (w h)^6 / 46080 of its amplitude
+    (3e-5 at 6 samples per period); the maximum of the interpolant is found by Newton on its
+    derivative from the best of 7 samples (never below the best sample or end value)."""
+    D0 = d0 * h
+    D1 = d1 * h
+    E0 = e0 * h * h
+    E1 = e1 * h * h
+    # the interpolant may have two humps (e.g. symmetric data): start Newton from the best of
+    # 7 interior samples and keep it within +-1/8 of that sample
+    best = max(f0, f1)
+    ub = 0.5
+    pb = -np.inf
+    for j in range(1, 8):
+        pj = _h5(f0, D0, E0, f1, D1, E1, j * 0.125)[0]
+        if pj > pb:
+            pb = pj
+            ub = j * 0.125
+    lo = ub - 0.125
+    hi = ub + 0.125
+    u = ub
+    for _ in range(8):
+        p, dp, ddp = _h5(f0, D0, E0, f1, D1, E1, u)
+        if ddp >= 0.0:
+            break
+        un = min(hi, max(lo, u - dp / ddp))
+        if abs(un - u) < 1e-12:
+            u = un
+            break
+        u = un
+    p = _h5(f0, D0, E0, f1, D1, E1, u)[0]
+    return max(best, pb, p)
+
+
 @njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
 def _quartic_peak(f, idx, lo, hi):
     """|extremum| of the quartic through 5 equispaced samples f[0..4] (abscissae s = -2..2)
@@ -811,8 +884,8 @@ def run_force(
     + beta cos(Om_i t), Om_i = i pi v / l: one harmonic.  Each piece is cut into equal steps of
     at most h_target and advanced by the exact one-step maps of _mode_step (no truncation error;
     the load coefficients rotate exactly from step to step).  The step only sets where the
-    history is sampled: w_max is Hermite-refined between nodes from (w, dw/dt), acc_max from
-    (acc, jerk), both exact at the nodes.  Same outputs and node layout as ``run``.
+    history is sampled: w_max is refined between nodes by the quintic Hermite interpolant of
+    (w, dw/dt, d2w/dt2), acc_max by that of (acc, jerk, snap), all exact at the nodes.  Same outputs and node layout as ``run``.
     """
     N = x.shape[0]
     t_a, t_b, ns, klo_a, khi_a, n_forced = pieces(x, span, speed, h_target, tail_time)
@@ -852,6 +925,7 @@ def run_force(
     d_prev = 0.0
     a_prev = 0.0
     j_prev = 0.0
+    s_prev = 0.0
     h_prev = 0.0
     node = 0
     for p in range(n_p):
@@ -883,27 +957,31 @@ def run_force(
             wd = 0.0
             am = 0.0
             jm = 0.0
+            sm = 0.0
             for i in range(n):
+                # exact derivatives at the node (load = be, load' = Om al, load'' = -Om^2 be)
                 qdd = be[i] - damp[i] * qd[i] - omega2[i] * q[i]
+                qddd = Om[i] * al[i] - damp[i] * qdd - omega2[i] * qd[i]
                 wm += wmid[i] * q[i]
                 wd += wmid[i] * qd[i]
                 am += wmid[i] * qdd
-                jm += wmid[i] * (Om[i] * al[i] - damp[i] * qdd - omega2[i] * qd[i])
+                jm += wmid[i] * qddd
+                sm += wmid[i] * (-Om[i] * Om[i] * be[i] - damp[i] * qddd - omega2[i] * qdd)
             if forced and not (node > 0 and st == 0):
                 if wm > w_max_nodes:
                     w_max_nodes = wm
                 if node > 0 and d_prev > 0.0 and wd <= 0.0:
-                    hm = _hermite_max(w_prev, d_prev, wm, wd, h_prev)
+                    hm = _hermite5_max(w_prev, d_prev, a_prev, wm, wd, am, h_prev)
                     if hm > w_max:
                         w_max = hm
                 if wm > w_max:
                     w_max = wm
                 if node > 0 and j_prev > 0.0 and jm <= 0.0:
-                    hm = _hermite_max(a_prev, j_prev, am, jm, h_prev)
+                    hm = _hermite5_max(a_prev, j_prev, s_prev, am, jm, sm, h_prev)
                     if hm > acc_max:
                         acc_max = hm
                 if node > 0 and j_prev < 0.0 and jm >= 0.0:
-                    hm = _hermite_max(-a_prev, -j_prev, -am, -jm, h_prev)
+                    hm = _hermite5_max(-a_prev, -j_prev, -s_prev, -am, -jm, -sm, h_prev)
                     if hm > acc_max:
                         acc_max = hm
                 if abs(am) > acc_max:
@@ -916,6 +994,7 @@ def run_force(
             d_prev = wd
             a_prev = am
             j_prev = jm
+            s_prev = sm
             h_prev = h
             if st == nst:
                 break
@@ -985,37 +1064,104 @@ def _shapes_at(s, x, klo, khi, n, amp, kk, mass, g, phi, dphi, A, C, F, Lf):
 @njit(
     cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True, inline="always"
 )
-def _batch_rhs(n, G, v, v2, q, qd, out, omega2, damp, A, C, F, Lf):
-    """q'' of every speed of a batch from the shared matrices (arrays (n, G), speeds innermost):
-    (I + A) q'' = b0 + F - 2 v C q' + v^2 A k^2 q (A, C as returned by _shapes_at: A k^2 and
-    -2 C; Lf with reciprocal diagonal)."""
+def _modal_at(s, kk0, Zre, Zim, n, amp, kk, g, W, A, C, F, Lf, o):
+    """The modal matrices of _shapes_at at leading-axle distance s from the piece's harmonic sums.
+
+    With theta_k = pi (s - x_k) / l, every entry is a sum over the axles on the span of
+    M_k cos(r theta_k) or M_k sin(r theta_k), r = 0..2n (products of sines and cosines of
+    i theta and j theta), and sum_k M_k e^(i r theta_k) = e^(i r pi s / l) Z_r with
+    Z_r = sum_k M_k e^(-i r pi x_k / l) fixed over a piece (Zre, Zim).  So the cost per position
+    is 2n + 1 complex products instead of m n^2 sums over the axles (same A, C, F, Lf, written
+    into set ``o`` of the (sets, n, n) / (sets, n) arrays: no views in the step loop).
+    W: scratch (2, 2n + 1) for T_r = sum M_k cos(r theta_k), S_r = sum M_k sin(r theta_k).
+    """
+    c1 = math.cos(kk0 * s)
+    s1 = math.sin(kk0 * s)
+    er = 1.0
+    ei = 0.0
+    for r in range(2 * n + 1):
+        W[0, r] = er * Zre[r] - ei * Zim[r]
+        W[1, r] = er * Zim[r] + ei * Zre[r]
+        er, ei = er * c1 - ei * s1, er * s1 + ei * c1
+    a2 = amp * amp
     for i in range(n):
-        fi = F[i]
+        F[o, i] = g * amp * W[1, i + 1]
+        for j in range(n):
+            d = i - j
+            sg = 1.0 if d > 0 else (-1.0 if d < 0 else 0.0)
+            aij = 0.5 * a2 * (W[0, abs(d)] - W[0, i + j + 2])
+            A[o, i, j] = aij * kk[j] * kk[j]
+            C[o, i, j] = -a2 * kk[j] * (W[1, i + j + 2] + sg * W[1, abs(d)])
+            Lf[o, i, j] = aij + (1.0 if i == j else 0.0)
+    # Cholesky of I + A in place (lower), diagonal stored as reciprocals (for _batch_rhs)
+    for a in range(n):
+        sacc = Lf[o, a, a]
+        for e in range(a):
+            sacc -= Lf[o, a, e] * Lf[o, a, e]
+        dinv = 1.0 / math.sqrt(sacc)
+        Lf[o, a, a] = dinv
+        for b in range(a + 1, n):
+            s2 = Lf[o, b, a]
+            for e in range(a):
+                s2 -= Lf[o, b, e] * Lf[o, a, e]
+            Lf[o, b, a] = s2 * dinv
+
+
+@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
+def _axle_shapes(s, kk0, exc, exs, klo, khi, n, amp, kk, phi, dphi):
+    """phi[a, i] = w_i(X_k), dphi[a, i] = w_i'(X_k) for the axles k = klo + a on the span at
+    leading-axle distance s; e^(i pi X_k / l) = e^(i pi s / l) e^(-i pi x_k / l) with
+    (exc, exs) = cos/sin(pi x_k / l), higher modes by rotation."""
+    cs0 = math.cos(kk0 * s)
+    sn0 = math.sin(kk0 * s)
+    for a in range(khi - klo + 1):
+        k = klo + a
+        s1 = sn0 * exc[k] - cs0 * exs[k]
+        c1 = cs0 * exc[k] + sn0 * exs[k]
+        sv = s1
+        cv = c1
+        for i in range(n):
+            phi[a, i] = amp * sv
+            dphi[a, i] = amp * kk[i] * cv
+            sv, cv = sv * c1 + cv * s1, cv * c1 - sv * s1
+
+
+@njit(
+    cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True, inline="always"
+)
+def _batch_rhs(n, G, v, v2, q, V, jv, out, j, omega2, damp, A, C, F, Lf, o):
+    """q'' of every speed of a batch from the shared matrices (arrays (n, G), speeds innermost):
+    (I + A) q'' = b0 + F - 2 v C q' + v^2 A k^2 q (A, C as returned by _modal_at: A k^2 and
+    -2 C; Lf with reciprocal diagonal), matrices of set ``o``, velocities V[jv], result into
+    out[j] (V, out: (stages, n, G)): indices instead of views, so the step loop takes no
+    references."""
+    for i in range(n):
+        fi = F[o, i]
         di = damp[i]
         oi = omega2[i]
         for b in range(G):
-            out[i, b] = fi - di * qd[i, b] - oi * q[i, b]
-        for j in range(n):
-            c = C[i, j]
-            a = A[i, j]
+            out[j, i, b] = fi - di * V[jv, i, b] - oi * q[i, b]
+        for e in range(n):
+            c = C[o, i, e]
+            a = A[o, i, e]
             for b in range(G):
-                out[i, b] += v[b] * c * qd[j, b] + v2[b] * a * q[j, b]
+                out[j, i, b] += v[b] * c * V[jv, e, b] + v2[b] * a * q[e, b]
     for a in range(n):
         for e in range(a):
-            lae = Lf[a, e]
+            lae = Lf[o, a, e]
             for b in range(G):
-                out[a, b] -= lae * out[e, b]
-        d = Lf[a, a]
+                out[j, a, b] -= lae * out[j, e, b]
+        d = Lf[o, a, a]
         for b in range(G):
-            out[a, b] *= d
+            out[j, a, b] *= d
     for a in range(n - 1, -1, -1):
         for e in range(a + 1, n):
-            lea = Lf[e, a]
+            lea = Lf[o, e, a]
             for b in range(G):
-                out[a, b] -= lea * out[e, b]
-        d = Lf[a, a]
+                out[j, a, b] -= lea * out[j, e, b]
+        d = Lf[o, a, a]
         for b in range(G):
-            out[a, b] *= d
+            out[j, a, b] *= d
 
 
 @njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
@@ -1049,9 +1195,26 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
         damp[i] = 2.0 * zeta * omega[i]
         rem = (i + 1) % 4
         wmid[i] = amp * (1.0 if rem == 1 else (-1.0 if rem == 3 else 0.0))
-    # shape sets: 0 = node / end of step, 1..3 = positions 1/3, 1/2, 2/3 of the step
-    phi0 = np.empty((4, mmax, n))
-    dphi0 = np.empty((4, mmax, n))
+    # per axle: cos/sin(pi x_k / l) and M_k e^(-i r pi x_k / l), r = 0..2n (see _modal_at)
+    kk0 = kk[0]
+    N = x.shape[0]
+    nr = 2 * n + 1
+    exc = np.empty(N)
+    exs = np.empty(N)
+    zc = np.empty((N, nr))
+    zs = np.empty((N, nr))
+    for k in range(N):
+        exc[k] = math.cos(kk0 * x[k])
+        exs[k] = math.sin(kk0 * x[k])
+        for r in range(nr):
+            zc[k, r] = mass[k] * math.cos(r * kk0 * x[k])
+            zs[k, r] = -mass[k] * math.sin(r * kk0 * x[k])
+    Zre = np.empty(nr)
+    Zim = np.empty(nr)
+    W = np.empty((2, nr))
+    phi0 = np.empty((mmax, n))
+    dphi0 = np.empty((mmax, n))
+    # modal-matrix sets: 0 = node / end of step, 1..3 = positions 1/3, 1/2, 2/3 of the step
     A0 = np.empty((4, n, n))
     C0 = np.empty((4, n, n))
     F0 = np.empty((4, n))
@@ -1064,7 +1227,6 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
     hh = np.empty(G)
     q = np.zeros((n, G))
     qd = np.zeros((n, G))
-    qdd = np.zeros((n, G))
     KV = np.empty((7, n, G))  # stage velocities
     KA = np.empty((7, n, G))  # stage accelerations
     tq = np.empty((n, G))
@@ -1089,13 +1251,22 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
         for b in range(G):
             hh[b] = ds / v[b]
         nbuf = 0
-        _shapes_at(
-            s_a[p], x, klo, khi, n, amp, kk, mass, g, phi0[0], dphi0[0], A0[0], C0[0], F0[0], L0[0]
-        )
+        for r in range(nr):
+            Zre[r] = 0.0
+            Zim[r] = 0.0
+        for k in range(klo, khi + 1):
+            for r in range(nr):
+                Zre[r] += zc[k, r]
+                Zim[r] += zs[k, r]
+        _modal_at(s_a[p], kk0, Zre, Zim, n, amp, kk, g, W, A0, C0, F0, L0, 0)
         for st in range(nst + 1):
             s = s_a[p] + st * ds
-            # node outputs (stage 1 of the next step) for every speed
-            _batch_rhs(n, G, v, v2, q, qd, qdd, omega2, damp, A0[0], C0[0], F0[0], L0[0])
+            _axle_shapes(s, kk0, exc, exs, klo, khi, n, amp, kk, phi0, dphi0)
+            # node outputs (stage 1 of the next step: KV[0] = q', KA[0] = q'') for every speed
+            for i in range(n):
+                for b in range(G):
+                    KV[0, i, b] = qd[i, b]
+            _batch_rhs(n, G, v, v2, q, KV, 0, KA, 0, omega2, damp, A0, C0, F0, L0, 0)
             for b in range(G):
                 wm[b] = 0.0
                 wd[b] = 0.0
@@ -1105,7 +1276,7 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
                 for b in range(G):
                     wm[b] += wi * q[i, b]
                     wd[b] += wi * qd[i, b]
-                    am[b] += wi * qdd[i, b]
+                    am[b] += wi * KA[0, i, b]
             for e in range(4):
                 for b in range(G):
                     abuf[e, b] = abuf[e + 1, b]
@@ -1141,11 +1312,11 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
                 for b in range(G):
                     wdd[b] = 0.0
                 for i in range(n):
-                    p0 = phi0[0, a, i]
-                    d0 = 2.0 * dphi0[0, a, i]
+                    p0 = phi0[a, i]
+                    d0 = 2.0 * dphi0[a, i]
                     pk2 = p0 * kk2[i]
                     for b in range(G):
-                        wdd[b] += p0 * qdd[i, b] - v2[b] * pk2 * q[i, b] + v[b] * d0 * qd[i, b]
+                        wdd[b] += p0 * KA[0, i, b] - v2[b] * pk2 * q[i, b] + v[b] * d0 * qd[i, b]
                 mk = mass[klo + a]
                 for b in range(G):
                     pk = mk * (g - wdd[b])
@@ -1161,44 +1332,8 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
             # 1/2, 1 of the step): shapes at 1/3, 1/2, 2/3 into sets 1-3; the end position
             # overwrites set 0 (the node's outputs and stage 1 = qdd are done)
             for j in range(1, 4):
-                _shapes_at(
-                    s + _RK6_POS[j] * ds,
-                    x,
-                    klo,
-                    khi,
-                    n,
-                    amp,
-                    kk,
-                    mass,
-                    g,
-                    phi0[j],
-                    dphi0[j],
-                    A0[j],
-                    C0[j],
-                    F0[j],
-                    L0[j],
-                )
-            _shapes_at(
-                s + ds,
-                x,
-                klo,
-                khi,
-                n,
-                amp,
-                kk,
-                mass,
-                g,
-                phi0[0],
-                dphi0[0],
-                A0[0],
-                C0[0],
-                F0[0],
-                L0[0],
-            )
-            for i in range(n):
-                for b in range(G):
-                    KV[0, i, b] = qd[i, b]
-                    KA[0, i, b] = qdd[i, b]
+                _modal_at(s + _RK6_POS[j] * ds, kk0, Zre, Zim, n, amp, kk, g, W, A0, C0, F0, L0, j)
+            _modal_at(s + ds, kk0, Zre, Zim, n, amp, kk, g, W, A0, C0, F0, L0, 0)
             for j in range(1, 7):
                 for i in range(n):
                     for b in range(G):
@@ -1217,10 +1352,7 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
                         h = hh[b]
                         tq[i, b] = q[i, b] + h * tq[i, b]
                         KV[j, i, b] = qd[i, b] + h * tv[i, b]
-                ps = _RK6_SET[j]
-                _batch_rhs(
-                    n, G, v, v2, tq, KV[j], KA[j], omega2, damp, A0[ps], C0[ps], F0[ps], L0[ps]
-                )
+                _batch_rhs(n, G, v, v2, tq, KV, j, KA, j, omega2, damp, A0, C0, F0, L0, _RK6_SET[j])
             for i in range(n):
                 for b in range(G):
                     tq[i, b] = 0.0

@@ -319,6 +319,16 @@ class _Setup:
             spp = _rk4_steps_per_period(spp, self.omega_top, self.passage_time(speed))
         return 2.0 * math.pi / self.omega_top / spp
 
+    def h_sweep(self, speed):
+        """Time step (s) of one passage in a sweep (no history kept).  Moving forces are exact
+        at every node and their peaks are refined by quintic Hermite interpolation, so a sweep
+        samples them at FORCE_SWEEP_FRACTION of the steps per period (at least 6); histories
+        (simulate) keep h_target.  Other models: h_target."""
+        if self.code == _k.MODEL_FORCE:
+            spp = max(6, int(math.ceil(self.spp * FORCE_SWEEP_FRACTION - 1e-9)))
+            return 2.0 * math.pi / self.omega_top / spp
+        return self.h_target(speed)
+
     def ds_batch(self, speed):
         """Distance step (m) the 6th-order lock-step kernel (moving masses in sweeps) needs at
         ``speed``: v T_top / spp6 with spp6 = _rk6_steps_per_period(self.spp, ...)."""
@@ -357,6 +367,11 @@ def _rk4_steps_per_period(spp, omega_top, t_pass):
     return int(math.ceil(spp * (n_p / RK4_REF_PERIODS) ** 0.25))
 
 
+#: Moving-force sweeps sample each passage at this fraction of the steps per period (24 -> 8):
+#: the solution is exact at the nodes and the peaks of deflection and acceleration between nodes
+#: come from the quintic Hermite interpolant of the exact (value, 1st, 2nd derivative), error
+#: <= (2 pi / 8)^6 / 46080 = 5e-6 of the top mode's amplitude.
+FORCE_SWEEP_FRACTION = 1.0 / 3.0
 #: The 6th-order lock-step kernel takes this fraction of the RK4 steps per period: at the default
 #: (24 -> 16) it is more accurate than RK4 at 24, DAF and peak acceleration within 1e-4 of a
 #: 4x-step reference on the HSLM-A design workload (benchmarks/bench_trains.py), at about the
@@ -697,7 +712,7 @@ def _run_speeds(s, flat, workers=None):
         def do(idx):
             i = int(idx[0])
             v = float(flat[i])
-            wmax[i], amax[i], cmin[i] = _one(s, v, s.h_target(v))
+            wmax[i], amax[i], cmin[i] = _one(s, v, s.h_sweep(v))
 
     nth = _workers(workers, len(items))
 
@@ -1042,7 +1057,7 @@ def find_resonance(
         seen = []
 
         def neg_daf(v):
-            wm = _one(s, float(v), s.h_target(float(v)))[0]
+            wm = _one(s, float(v), s.h_sweep(float(v)))[0]
             seen.append((float(v), float(wm / s.w_stat)))
             return -seen[-1][1]
 

@@ -162,9 +162,12 @@ def test_exact_force_matches_independent_modal_solution(train, v, zeta):
         damping=zeta,
         gravity=G,
     )
-    assert s.w_max[0] == r.w_max and s.acc_max[0] == r.acc_max
+    # (a sweep keeps no history and samples at 1/3 of simulate's steps, core.FORCE_SWEEP_FRACTION;
+    # both refine the peaks between nodes from the exact derivatives)
+    assert s.w_max[0] == pytest.approx(r.w_max, rel=1e-6)
+    assert s.acc_max[0] == pytest.approx(r.acc_max, rel=1e-6)
     assert s.w_stat == pytest.approx(np.max(masses) * G * L**3 / (48.0 * EI), rel=1e-14)
-    assert s.daf[0] == pytest.approx(r.w_max / s.w_stat, rel=1e-14)
+    assert s.daf[0] == pytest.approx(s.w_max[0] / s.w_stat, rel=1e-14)
 
 
 def test_exact_force_is_independent_of_the_sampling_step():
@@ -183,3 +186,24 @@ def test_exact_force_is_independent_of_the_sampling_step():
     b = sweep(**kw, steps_per_period=96)
     np.testing.assert_allclose(a.w_max, b.w_max, rtol=2e-6)
     np.testing.assert_allclose(a.acc_max, b.acc_max, rtol=5e-5)
+
+
+@pytest.mark.parametrize("spp", [6, 8, 12])
+def test_quintic_hermite_peak_of_a_sinusoid_within_its_error_bound(spp):
+    # the peak refinement of the force model between nodes: for f = sin(w t + p) sampled with its
+    # exact first and second derivatives, the maximum (exactly 1) within (w h)^6 / 46080
+    from solver._kernel import _hermite5_max
+
+    w = 2.0 * math.pi
+    h = 1.0 / spp
+    bound = (w * h) ** 6 / 46080.0
+    worst = 0.0
+    for p in np.linspace(0.0, 2.0 * math.pi, 37):
+        t = np.arange(0.0, 1.0 + h / 2, h)
+        f, d, e = np.sin(w * t + p), w * np.cos(w * t + p), -(w**2) * np.sin(w * t + p)
+        k = [j for j in range(t.size - 1) if d[j] > 0.0 and d[j + 1] <= 0.0][0]
+        m = _hermite5_max(f[k], d[k], e[k], f[k + 1], d[k + 1], e[k + 1], h)
+        worst = max(worst, abs(m - 1.0))
+    print(f"{spp} samples per period: worst peak error {worst:.2e}, bound {bound:.2e}")
+    assert worst <= bound
+    assert worst < 3e-5
