@@ -6,10 +6,11 @@ speeds (40 m/s = 144 km/h to 1.2 x 350 km/h at 1 km/h steps) x moving forces and
 
 Prints, all measured in this one run:
 * cold compile time (empty NUMBA_CACHE_DIR, fresh interpreter);
-* the workload with today's solver (exact moving forces; RK4 moving masses with the
-  long-passage step rule), total and per model, with its accuracy: DAF and peak acceleration
-  against a reference run (forces: 4x denser sampling; masses: 4x the RK4 steps, on a subset);
-* the moving masses again at steps_per_period=48 (acceleration converged to 1e-4);
+* the workload with today's solver (exact moving forces sampled at 8 points per period of the
+  top mode with quintic peak refinement; moving masses in lock-step batches, 6th-order Runge-Kutta
+  with the long-passage step rule), total and per model, with its accuracy: DAF and peak
+  acceleration against a reference run (forces: 4x denser sampling; masses: 4x the steps, on a
+  subset);
 * the same passages through the kernel as it was when the real-train work began (commit
   8191338, benchmarks/_kernel_8191338.py: fixed-step RK4 at 24 steps per period for both models,
   one call per speed; generalised only to arbitrary axle positions, at the same cost per step),
@@ -191,20 +192,8 @@ def main():
         e_md = max(e_md, err(m_new[i].daf[sub_idx], ref.daf))
         e_ma = max(e_ma, err(m_new[i].acc_max[sub_idx], ref.acc_max))
     print(
-        f"  masses: max DAF error = {e_md:.1e}, acceleration {e_ma:.1e} (ref: 4x RK4 steps, "
+        f"  masses: max DAF error = {e_md:.1e}, acceleration {e_ma:.1e} (ref: 4x the steps, "
         f"HSLM-A{trains_sub}, {sub.size} speeds each)"
-    )
-
-    # acceleration of the RK4 model to 1e-4 needs about twice the default steps (4th order)
-    m48, t_m48 = run_new(speeds, "mass", steps_per_period=48)
-    e48d = e48a = 0.0
-    for i in trains_sub:
-        ref = solver.sweep(**kw(i), speeds=sub, model="mass", steps_per_period=192)
-        e48d = max(e48d, err(m48[i].daf[sub_idx], ref.daf))
-        e48a = max(e48a, err(m48[i].acc_max[sub_idx], ref.acc_max))
-    print(
-        f"  masses at steps_per_period=48: {t_m48:.2f} s, DAF error {e48d:.1e}, acceleration "
-        f"{e48a:.1e} (ref: 4x those steps); forces + these masses = {t_f + t_m48:.2f} s"
     )
 
     # pre-change paths on the same passages
@@ -234,12 +223,6 @@ def main():
     c_mn = cpu_one_thread(
         lambda: [solver.sweep(**kw(i), speeds=speeds, model="mass", workers=1) for i in TRAINS]
     )
-    c_m48 = cpu_one_thread(
-        lambda: [
-            solver.sweep(**kw(i), speeds=speeds, model="mass", workers=1, steps_per_period=48)
-            for i in TRAINS
-        ]
-    )
     c_fo = cpu_one_thread(lambda: [legacy_serial(i, speeds, "force") for i in TRAINS])
     c_mo = cpu_one_thread(lambda: [legacy_serial(i, speeds, "mass") for i in TRAINS])
     print(
@@ -247,7 +230,6 @@ def main():
         f"old forces {c_fo:.2f} s + masses {c_mo:.2f} s; ratio old/new forces "
         f"{c_fo / c_fn:.1f}x, masses {c_mo / c_mn:.2f}x, whole {(c_fo + c_mo) / (c_fn + c_mn):.2f}x"
     )
-    print(f"CPU, one thread: masses at steps_per_period=48 {c_m48:.2f} s")
     print(
         f"RATIO (wall) old/new: forces {t_fo / t_f:.1f}x, masses {t_mo / t_m:.2f}x, whole workload "
         f"{(t_fo + t_mo) / (t_f + t_m):.2f}x"
@@ -255,6 +237,17 @@ def main():
     print(
         f"target whole workload <= 2 s: {'met' if t_f + t_m <= 2.0 else 'NOT met'} "
         f"({t_f + t_m:.2f} s)"
+    )
+    worst = max(e_fd, e_fa, e_md, e_ma)
+    print(
+        f"target DAF and acceleration converged to 1e-4: {'met' if worst <= 1e-4 else 'NOT met'} "
+        f"(worst {worst:.1e})"
+    )
+    ratio = (c_fo + c_mo) / (c_fn + c_mn)
+    print(
+        f"target >= 20x the 8191338 kernel on the same passages: "
+        f"{'met' if ratio >= 20.0 else 'NOT met'} ({ratio:.1f}x CPU one thread, "
+        f"{(t_fo + t_mo) / (t_f + t_m):.1f}x wall)"
     )
 
 

@@ -1021,51 +1021,15 @@ def n_nodes(x, span, speed, h_target, tail_time):
     return total
 
 
-@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
-def _shapes_at(s, x, klo, khi, n, amp, kk, mass, g, phi, dphi, A, C, F, Lf):
-    """Shape values and the modal matrices of Eq. (10)-(17) at leading-axle distance s.
-
-    phi[a, i] = w_i(X_k), dphi[a, i] = w_i'(X_k) for the axles k = klo + a on the span
-    (X_k = s - x_k); A = sum_k M_k phi_k phi_k^T, C = sum_k M_k phi_k dphi_k^T, F = g sum_k M_k
-    phi_k, returned as A k^2 (A_ij k_j^2) and -2 C; Lf = Cholesky factor of I + A (lower) with
-    its diagonal replaced by the reciprocals.  Speed-independent: shared by a batch.
-    """
-    m = khi - klo + 1
-    for a in range(m):
-        th = kk[0] * (s - x[klo + a])
-        s1 = math.sin(th)
-        c1 = math.cos(th)
-        sv = s1
-        cv = c1
-        for i in range(n):
-            phi[a, i] = amp * sv
-            dphi[a, i] = amp * kk[i] * cv
-            sv, cv = sv * c1 + cv * s1, cv * c1 - sv * s1
-    for i in range(n):
-        f = 0.0
-        for a in range(m):
-            f += mass[klo + a] * phi[a, i]
-        F[i] = g * f
-        for j in range(n):
-            acc = 0.0
-            acc2 = 0.0
-            for a in range(m):
-                mk = mass[klo + a]
-                acc += mk * phi[a, i] * phi[a, j]
-                acc2 += mk * phi[a, i] * dphi[a, j]
-            A[i, j] = acc * kk[j] * kk[j]  # A k^2 (stiffness term of Eq. 15, over v^2)
-            C[i, j] = -2.0 * acc2  # (damping term of Eq. 13, over v)
-            Lf[i, j] = acc + (1.0 if i == j else 0.0)
-    _chol(Lf, n)
-    for i in range(n):
-        Lf[i, i] = 1.0 / Lf[i, i]  # reciprocal diagonal, for _batch_rhs
-
-
 @njit(
     cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True, inline="always"
 )
-def _modal_at(s, kk0, Zre, Zim, n, amp, kk, g, W, A, C, F, Lf, o):
-    """The modal matrices of _shapes_at at leading-axle distance s from the piece's harmonic sums.
+def _modal_at(c1, s1, Zre, Zim, n, amp, kk, g, W, A, C, F, Lf, o):
+    """The modal matrices of Eq. (10)-(17) at leading-axle distance s, from the piece's harmonic
+    sums: A = sum_k M_k phi_k phi_k^T, C = sum_k M_k phi_k dphi_k^T, F = g sum_k M_k phi_k over the
+    axles on the span (phi_k = w(X_k), dphi_k = w'(X_k), X_k = s - x_k), returned as A k^2
+    (A_ij k_j^2) and -2 C; Lf = Cholesky factor of I + A (lower) with its diagonal replaced by
+    the reciprocals.  Speed-independent: shared by a batch.
 
     With theta_k = pi (s - x_k) / l, every entry is a sum over the axles on the span of
     M_k cos(r theta_k) or M_k sin(r theta_k), r = 0..2n (products of sines and cosines of
@@ -1073,10 +1037,9 @@ def _modal_at(s, kk0, Zre, Zim, n, amp, kk, g, W, A, C, F, Lf, o):
     Z_r = sum_k M_k e^(-i r pi x_k / l) fixed over a piece (Zre, Zim).  So the cost per position
     is 2n + 1 complex products instead of m n^2 sums over the axles (same A, C, F, Lf, written
     into set ``o`` of the (sets, n, n) / (sets, n) arrays: no views in the step loop).
+    (c1, s1) = cos/sin(pi s / l).
     W: scratch (2, 2n + 1) for T_r = sum M_k cos(r theta_k), S_r = sum M_k sin(r theta_k).
     """
-    c1 = math.cos(kk0 * s)
-    s1 = math.sin(kk0 * s)
     er = 1.0
     ei = 0.0
     for r in range(2 * n + 1):
@@ -1108,12 +1071,10 @@ def _modal_at(s, kk0, Zre, Zim, n, amp, kk, g, W, A, C, F, Lf, o):
 
 
 @njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
-def _axle_shapes(s, kk0, exc, exs, klo, khi, n, amp, kk, phi, dphi):
+def _axle_shapes(cs0, sn0, exc, exs, klo, khi, n, amp, kk, phi, dphi):
     """phi[a, i] = w_i(X_k), dphi[a, i] = w_i'(X_k) for the axles k = klo + a on the span at
-    leading-axle distance s; e^(i pi X_k / l) = e^(i pi s / l) e^(-i pi x_k / l) with
-    (exc, exs) = cos/sin(pi x_k / l), higher modes by rotation."""
-    cs0 = math.cos(kk0 * s)
-    sn0 = math.sin(kk0 * s)
+    leading-axle distance s, (cs0, sn0) = cos/sin(pi s / l); e^(i pi X_k / l) = e^(i pi s / l)
+    e^(-i pi x_k / l) with (exc, exs) = cos/sin(pi x_k / l), higher modes by rotation."""
     for a in range(khi - klo + 1):
         k = klo + a
         s1 = sn0 * exc[k] - cs0 * exs[k]
@@ -1212,6 +1173,8 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
     Zre = np.empty(nr)
     Zim = np.empty(nr)
     W = np.empty((2, nr))
+    rc = np.empty(4)
+    rs = np.empty(4)
     phi0 = np.empty((mmax, n))
     dphi0 = np.empty((mmax, n))
     # modal-matrix sets: 0 = node / end of step, 1..3 = positions 1/3, 1/2, 2/3 of the step
@@ -1258,10 +1221,31 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
             for r in range(nr):
                 Zre[r] += zc[k, r]
                 Zim[r] += zs[k, r]
-        _modal_at(s_a[p], kk0, Zre, Zim, n, amp, kk, g, W, A0, C0, F0, L0, 0)
+        _modal_at(
+            math.cos(kk0 * s_a[p]),
+            math.sin(kk0 * s_a[p]),
+            Zre,
+            Zim,
+            n,
+            amp,
+            kk,
+            g,
+            W,
+            A0,
+            C0,
+            F0,
+            L0,
+            0,
+        )
+        # rotations by pi c ds / l to the stage positions c = 1/3, 1/2, 2/3, 1 of a step
+        for j in range(4):
+            rc[j] = math.cos(kk0 * _RK6_POS[j] * ds)
+            rs[j] = math.sin(kk0 * _RK6_POS[j] * ds)
         for st in range(nst + 1):
             s = s_a[p] + st * ds
-            _axle_shapes(s, kk0, exc, exs, klo, khi, n, amp, kk, phi0, dphi0)
+            cn = math.cos(kk0 * s)
+            sn = math.sin(kk0 * s)
+            _axle_shapes(cn, sn, exc, exs, klo, khi, n, amp, kk, phi0, dphi0)
             # node outputs (stage 1 of the next step: KV[0] = q', KA[0] = q'') for every speed
             for i in range(n):
                 for b in range(G):
@@ -1331,9 +1315,10 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
             # 6th-order step (Butcher's 7-stage method, stage positions 0, 1/3, 2/3, 1/3, 1/2,
             # 1/2, 1 of the step): shapes at 1/3, 1/2, 2/3 into sets 1-3; the end position
             # overwrites set 0 (the node's outputs and stage 1 = qdd are done)
-            for j in range(1, 4):
-                _modal_at(s + _RK6_POS[j] * ds, kk0, Zre, Zim, n, amp, kk, g, W, A0, C0, F0, L0, j)
-            _modal_at(s + ds, kk0, Zre, Zim, n, amp, kk, g, W, A0, C0, F0, L0, 0)
+            for j in (1, 2, 3, 0):  # set 0 (the end of the step) last: the node's is done
+                cj = cn * rc[j] - sn * rs[j]
+                sj = sn * rc[j] + cn * rs[j]
+                _modal_at(cj, sj, Zre, Zim, n, amp, kk, g, W, A0, C0, F0, L0, j)
             for j in range(1, 7):
                 for i in range(n):
                     for b in range(G):
