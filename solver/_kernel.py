@@ -865,8 +865,21 @@ def _mode_step(om, zeta, Om, h):
     lam = complex(-zeta * om, omd)
     lamc = complex(-zeta * om, -omd)
     iOm = complex(0.0, Om)
-    J1 = np.exp(lam * h) * h * _phi1((iOm - lam) * h)
-    J2 = np.exp(lamc * h) * h * _phi1((iOm - lamc) * h)
+    # J(mu) = (e^(i Om h) - e^(mu h)) / (i Om - mu) from the cosines and sines at hand (no complex
+    # exponential); near resonance, |(i Om - mu) h| < 1e-3, its series e^(mu h) h phi1(...)
+    eOm = complex(math.cos(Om * h), math.sin(Om * h))
+    eLam = complex(e * c, e * s)
+    eLamc = complex(e * c, -e * s)
+    z1 = iOm - lam
+    z2 = iOm - lamc
+    if abs(z1) * h < 1e-3:
+        J1 = eLam * h * _phi1(z1 * h)
+    else:
+        J1 = (eOm - eLam) / z1
+    if abs(z2) * h < 1e-3:
+        J2 = eLamc * h * _phi1(z2 * h)
+    else:
+        J2 = (eOm - eLamc) / z2
     den = complex(0.0, 2.0 * omd)
     Q = (J1 - J2) / den
     Qd = (lam * J1 - lamc * J2) / den
