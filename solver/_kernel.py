@@ -1206,7 +1206,6 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
     KV = np.empty((7, n, G))  # stage velocities
     KA = np.empty((7, n, G))  # stage accelerations
     tq = np.empty((n, G))
-    tv = np.empty((n, G))
     wm = np.empty(G)
     wd = np.empty(G)
     am = np.empty(G)
@@ -1333,39 +1332,101 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
                 sj = sn * rc[j] + cn * rs[j]
                 _modal_at(cj, sj, Zre, Zim, n, amp, kk, g, W, A0, C0, F0, L0, j)
             for j in range(1, 7):
-                for i in range(n):
-                    for b in range(G):
-                        tq[i, b] = 0.0
-                        tv[i, b] = 0.0
-                for e in range(j):
-                    c = _RK6_A[j, e]
-                    if c == 0.0:
-                        continue
+                # stage j's arguments in one pass (the nonzero a_je of the tableau)
+                if j == 1:
                     for i in range(n):
                         for b in range(G):
-                            tq[i, b] += c * KV[e, i, b]
-                            tv[i, b] += c * KA[e, i, b]
-                for i in range(n):
-                    for b in range(G):
-                        h = hh[b]
-                        tq[i, b] = q[i, b] + h * tq[i, b]
-                        KV[j, i, b] = qd[i, b] + h * tv[i, b]
+                            h = hh[b]
+                            tq[i, b] = q[i, b] + h * (_RK6_A[1, 0] * KV[0, i, b])
+                            KV[j, i, b] = qd[i, b] + h * (_RK6_A[1, 0] * KA[0, i, b])
+                elif j == 2:
+                    for i in range(n):
+                        for b in range(G):
+                            h = hh[b]
+                            tq[i, b] = q[i, b] + h * (_RK6_A[2, 1] * KV[1, i, b])
+                            KV[j, i, b] = qd[i, b] + h * (_RK6_A[2, 1] * KA[1, i, b])
+                elif j == 3:
+                    for i in range(n):
+                        for b in range(G):
+                            h = hh[b]
+                            tq[i, b] = q[i, b] + h * (
+                                _RK6_A[3, 0] * KV[0, i, b]
+                                + _RK6_A[3, 1] * KV[1, i, b]
+                                + _RK6_A[3, 2] * KV[2, i, b]
+                            )
+                            KV[j, i, b] = qd[i, b] + h * (
+                                _RK6_A[3, 0] * KA[0, i, b]
+                                + _RK6_A[3, 1] * KA[1, i, b]
+                                + _RK6_A[3, 2] * KA[2, i, b]
+                            )
+                elif j == 4:
+                    for i in range(n):
+                        for b in range(G):
+                            h = hh[b]
+                            tq[i, b] = q[i, b] + h * (
+                                _RK6_A[4, 0] * KV[0, i, b]
+                                + _RK6_A[4, 1] * KV[1, i, b]
+                                + _RK6_A[4, 2] * KV[2, i, b]
+                                + _RK6_A[4, 3] * KV[3, i, b]
+                            )
+                            KV[j, i, b] = qd[i, b] + h * (
+                                _RK6_A[4, 0] * KA[0, i, b]
+                                + _RK6_A[4, 1] * KA[1, i, b]
+                                + _RK6_A[4, 2] * KA[2, i, b]
+                                + _RK6_A[4, 3] * KA[3, i, b]
+                            )
+                elif j == 5:
+                    for i in range(n):
+                        for b in range(G):
+                            h = hh[b]
+                            tq[i, b] = q[i, b] + h * (
+                                _RK6_A[5, 1] * KV[1, i, b]
+                                + _RK6_A[5, 2] * KV[2, i, b]
+                                + _RK6_A[5, 3] * KV[3, i, b]
+                                + _RK6_A[5, 4] * KV[4, i, b]
+                            )
+                            KV[j, i, b] = qd[i, b] + h * (
+                                _RK6_A[5, 1] * KA[1, i, b]
+                                + _RK6_A[5, 2] * KA[2, i, b]
+                                + _RK6_A[5, 3] * KA[3, i, b]
+                                + _RK6_A[5, 4] * KA[4, i, b]
+                            )
+                elif j == 6:
+                    for i in range(n):
+                        for b in range(G):
+                            h = hh[b]
+                            tq[i, b] = q[i, b] + h * (
+                                _RK6_A[6, 0] * KV[0, i, b]
+                                + _RK6_A[6, 1] * KV[1, i, b]
+                                + _RK6_A[6, 2] * KV[2, i, b]
+                                + _RK6_A[6, 3] * KV[3, i, b]
+                                + _RK6_A[6, 5] * KV[5, i, b]
+                            )
+                            KV[j, i, b] = qd[i, b] + h * (
+                                _RK6_A[6, 0] * KA[0, i, b]
+                                + _RK6_A[6, 1] * KA[1, i, b]
+                                + _RK6_A[6, 2] * KA[2, i, b]
+                                + _RK6_A[6, 3] * KA[3, i, b]
+                                + _RK6_A[6, 5] * KA[5, i, b]
+                            )
                 _batch_rhs(n, G, v, v2, tq, KV, j, KA, j, omega2, damp, A0, C0, F0, L0, _RK6_SET[j])
             for i in range(n):
                 for b in range(G):
-                    tq[i, b] = 0.0
-                    tv[i, b] = 0.0
-            for e in range(7):
-                c = _RK6_B[e]
-                if c == 0.0:
-                    continue
-                for i in range(n):
-                    for b in range(G):
-                        tq[i, b] += c * KV[e, i, b]
-                        tv[i, b] += c * KA[e, i, b]
-            for i in range(n):
-                for b in range(G):
                     h = hh[b]
-                    q[i, b] += h * tq[i, b]
-                    qd[i, b] += h * tv[i, b]
+                    q[i, b] = q[i, b] + h * (
+                        _RK6_B[0] * KV[0, i, b]
+                        + _RK6_B[2] * KV[2, i, b]
+                        + _RK6_B[3] * KV[3, i, b]
+                        + _RK6_B[4] * KV[4, i, b]
+                        + _RK6_B[5] * KV[5, i, b]
+                        + _RK6_B[6] * KV[6, i, b]
+                    )
+                    qd[i, b] = qd[i, b] + h * (
+                        _RK6_B[0] * KA[0, i, b]
+                        + _RK6_B[2] * KA[2, i, b]
+                        + _RK6_B[3] * KA[3, i, b]
+                        + _RK6_B[4] * KA[4, i, b]
+                        + _RK6_B[5] * KA[5, i, b]
+                        + _RK6_B[6] * KA[6, i, b]
+                    )
     return w_max, acc_max, c_min

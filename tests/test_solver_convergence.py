@@ -119,6 +119,9 @@ def test_lock_step_kernel_tableau_is_sixth_order(k):
 
     f, y0, t1, exact = _PROBLEMS[k]
     a, b, c = _kernel._RK6_A.tolist(), _kernel._RK6_B.tolist(), _kernel._RK6_C.tolist()
+    # run_mass_batch writes out the stage sums with exactly these coefficients left out (zero)
+    zeros = {(j, e) for j in range(7) for e in range(j) if a[j][e] == 0.0}
+    assert zeros == {(2, 0), (5, 0), (6, 4)} and [e for e in range(7) if b[e] == 0.0] == [1]
     assert np.allclose(np.sum(_kernel._RK6_A, axis=1), c)
     errs = [np.max(np.abs(_rk_integrate(f, y0, t1, n, a, b, c) - exact(t1))) for n in (20, 40)]
     order = math.log2(errs[0] / errs[1])
