@@ -1292,27 +1292,37 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
                         acc_max[b] = abs(am[b])
             if nbuf >= 5:
                 last = st == nst
+                edge = nbuf == 5 or last
                 for b in range(G):
-                    acc_max[b] = _acc_refine5(
-                        abuf[0, b],
-                        abuf[1, b],
-                        abuf[2, b],
-                        abuf[3, b],
-                        abuf[4, b],
-                        nbuf,
-                        last,
-                        acc_max[b],
-                    )
-            # contact forces P_k = M_k (g - phi.q'' - 2 v dphi.q' + v^2 k^2 phi.q)
+                    # inside a piece only the middle sample can be a new peak: test it here and
+                    # call the refinement only for a candidate (same result as always calling)
+                    a2 = abs(abuf[2, b])
+                    if edge or (
+                        a2 > 0.5 * acc_max[b] and abs(abuf[1, b]) <= a2 and abs(abuf[3, b]) <= a2
+                    ):
+                        acc_max[b] = _acc_refine5(
+                            abuf[0, b],
+                            abuf[1, b],
+                            abuf[2, b],
+                            abuf[3, b],
+                            abuf[4, b],
+                            nbuf,
+                            last,
+                            acc_max[b],
+                        )
+            # contact forces P_k = M_k (g - phi.(q'' - v^2 k^2 q) - dphi.(2 v q'))
+            for i in range(n):
+                for b in range(G):
+                    tq[i, b] = KA[0, i, b] - v2[b] * kk2[i] * q[i, b]
+                    KV[1, i, b] = 2.0 * v[b] * qd[i, b]  # (stage 2 overwrites it)
             for a in range(m):
                 for b in range(G):
                     wdd[b] = 0.0
                 for i in range(n):
                     p0 = phi0[a, i]
-                    d0 = 2.0 * dphi0[a, i]
-                    pk2 = p0 * kk2[i]
+                    d0 = dphi0[a, i]
                     for b in range(G):
-                        wdd[b] += p0 * KA[0, i, b] - v2[b] * pk2 * q[i, b] + v[b] * d0 * qd[i, b]
+                        wdd[b] += p0 * tq[i, b] + d0 * KV[1, i, b]
                 mk = mass[klo + a]
                 for b in range(G):
                     pk = mk * (g - wdd[b])
