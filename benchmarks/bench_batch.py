@@ -42,9 +42,11 @@ def _run(rows, label: str, workers: int, **kw) -> dict:
     cost = statistics.fmean(o.per_bridge)
     cpu = statistics.fmean(o.per_bridge_cpu)
     share = sum(o.per_bridge_cpu) / (wall * workers)
-    print(f"  {label:<34} {n:3d} bridges  {wall:7.1f} s  {rate:6.3f} bridges/s"
-          f"  per bridge: wall {cost:5.2f} s, CPU {cpu:5.2f} s; CPU share of its"
-          f" {workers} core(s) {share:4.0%}  (errors {o.n_errors})")
+    print(
+        f"  {label:<34} {n:3d} bridges  {wall:7.1f} s  {rate:6.3f} bridges/s"
+        f"  per bridge: wall {cost:5.2f} s, CPU {cpu:5.2f} s; CPU share of its"
+        f" {workers} core(s) {share:4.0%}  (errors {o.n_errors})"
+    )
     return {"rate": rate, "cost": cost, "cpu": cpu, "wall": wall, "n": n, "share": share}
 
 
@@ -52,16 +54,22 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rows", type=int, default=None, help="first N rows of the inventory")
     ap.add_argument("--no-dask", action="store_true", help="skip the LocalCluster run")
-    ap.add_argument("--repeat", type=int, default=1,
-                    help="run the configurations N times, interleaved; keep each one's fastest")
+    ap.add_argument(
+        "--repeat",
+        type=int,
+        default=1,
+        help="run the configurations N times, interleaved; keep each one's fastest",
+    )
     args = ap.parse_args()
     ex = resource_dir("examples")
     rows = read_inventory(ex / "inventory.csv", read_defaults(ex / "inventory-defaults.yaml"))
     if args.rows:
         rows = rows[: args.rows]
     good = [r for r in rows if r.error is None]
-    print(f"example inventory: {len(rows)} rows ({len(good)} runnable), full check of each;"
-          f" cores {os.cpu_count()}, load average {os.getloadavg()[0]:.2f} at start")
+    print(
+        f"example inventory: {len(rows)} rows ({len(good)} runnable), full check of each;"
+        f" cores {os.cpu_count()}, load average {os.getloadavg()[0]:.2f} at start"
+    )
     # numba's on-disk cache is filled once here, so that no worker compiles the kernel
     from calc import check_bridge
 
@@ -75,7 +83,8 @@ def main() -> None:
     }
     if not args.no_dask:
         configs["dask"] = (
-            "dask LocalCluster, 2 workers x 1", dict(workers=2, threads=1, scheduler="local")
+            "dask LocalCluster, 2 workers x 1",
+            dict(workers=2, threads=1, scheduler="local"),
         )
     best: dict[str, dict] = {}
     for _ in range(max(1, args.repeat)):  # interleaved, so a burst of other load hits all alike
@@ -85,22 +94,28 @@ def main() -> None:
                 best[key] = r
     one, two, dask = best["one"], best["two"], best.get("dask")
     speedup = two["rate"] / one["rate"]
-    print(f"scaling 2 workers vs 1 (wall throughput): {speedup:.2f} x (target >= 1.7)"
-          f" -> {'OK' if speedup >= 1.7 else 'BELOW'}")
+    print(
+        f"scaling 2 workers vs 1 (wall throughput): {speedup:.2f} x (target >= 1.7)"
+        f" -> {'OK' if speedup >= 1.7 else 'BELOW'}"
+    )
     # The same ratio with each run's wall time scaled to the CPU it was given: what the cores
     # would deliver without other load (the CPU seconds per bridge are the work itself).
     norm = (two["rate"] / two["share"]) / (one["rate"] / one["share"])
-    print(f"scaling 2 workers vs 1, per CPU share obtained: {norm:.2f} x"
-          f" (CPU s/bridge {one['cpu']:.2f} with 1 worker, {two['cpu']:.2f} with 2)")
+    print(
+        f"scaling 2 workers vs 1, per CPU share obtained: {norm:.2f} x"
+        f" (CPU s/bridge {one['cpu']:.2f} with 1 worker, {two['cpu']:.2f} with 2)"
+    )
     if dask is not None:
         print(f"dask LocalCluster vs process pool (2 workers): {dask['rate'] / two['rate']:.2f} x")
     cost = one["cpu"]
     eff = speedup / 2
     hours = PROJECT_SPANS * cost / (PROJECT_CORES * min(eff, 1.0)) / 3600
-    print(f"projection: {PROJECT_SPANS} spans x {cost:.2f} CPU s/bridge (1 train, 1 worker) on"
-          f" {PROJECT_CORES} cores at the measured parallel efficiency {min(eff, 1.0):.0%}:"
-          f" {hours:.2f} h wall; at 100 %: {PROJECT_SPANS * cost / PROJECT_CORES / 3600:.2f} h"
-          " (x the number of trains per span for more trains)")
+    print(
+        f"projection: {PROJECT_SPANS} spans x {cost:.2f} CPU s/bridge (1 train, 1 worker) on"
+        f" {PROJECT_CORES} cores at the measured parallel efficiency {min(eff, 1.0):.0%}:"
+        f" {hours:.2f} h wall; at 100 %: {PROJECT_SPANS * cost / PROJECT_CORES / 3600:.2f} h"
+        " (x the number of trains per span for more trains)"
+    )
     print(f"load average {os.getloadavg()[0]:.2f} at the end")
 
 

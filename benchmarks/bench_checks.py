@@ -25,8 +25,12 @@ from calc.resources import default_example  # noqa: E402
 EN_40 = {
     # SincBridgeDynamics.jl README bridge: span 40 m, EI = 3.09e10 x 8.59 N m^2, rhoA = 34 610
     # kg/m, zeta = 1 %; line speed 300 km/h -> speeds 144-360 km/h every 1 km/h
-    "bridge": {"span": 40.0, "EI": 3.09e10 * 8.59, "mass_per_length": 34610.0,
-               "damping_ratio": 0.01},
+    "bridge": {
+        "span": 40.0,
+        "EI": 3.09e10 * 8.59,
+        "mass_per_length": 34610.0,
+        "damping_ratio": 0.01,
+    },
     "train": {"n_axles": 10, "spacing": 18.0, "axle_mass": 17000.0},
     "trains": ["HSLM-A"],
     "line": {"max_speed": "300 km/h"},
@@ -74,26 +78,34 @@ def bench_en_schemes(repeat: int) -> None:
             dumps[parallel] = _dump(st.result)
     old, new = (statistics.median(times[p]) for p in (False, True))
     same = "identical" if dumps[False] == dumps[True] else "DIFFERENT"
-    print(f"  EN stage alone (run_dynamic), warm medians of {len(times[True])}, interleaved:"
-          f" one job at a time {old:.3f} s, jobs side by side {new:.3f} s -> {old / new:.2f}x;"
-          f" results {same}; load average {os.getloadavg()[0]:.2f}")
+    print(
+        f"  EN stage alone (run_dynamic), warm medians of {len(times[True])}, interleaved:"
+        f" one job at a time {old:.3f} s, jobs side by side {new:.3f} s -> {old / new:.2f}x;"
+        f" results {same}; load average {os.getloadavg()[0]:.2f}"
+    )
 
 
 def bench_en(repeat: int) -> None:
     first, warm, res = _timed(EN_40, repeat)
     dyn = res.dynamic
     n = sum(len(r.speeds) for t in dyn.trains for r in t.runs)
-    print(f"EN 1991-2 check, 40 m bridge x HSLM-A1..A10 x forces+masses: first call {first:.3f} s,"
-          f" warm median {warm:.3f} s (target <= 3 s) -> {'OK' if warm <= 3.0 else 'OVER'}")
-    print(f"  {n} passages ({len(dyn.envelope_speeds)} grid speeds x {len(dyn.trains)} trains x"
-          f" {len(dyn.models)} models + peak refinement), {dyn.n_modes} modes; speed resolution"
-          f" at the peaks {dyn.refine_step * 3.6:g} km/h; solver DAF accuracy ~1e-4 (solver docs)")
+    print(
+        f"EN 1991-2 check, 40 m bridge x HSLM-A1..A10 x forces+masses: first call {first:.3f} s,"
+        f" warm median {warm:.3f} s (target <= 3 s) -> {'OK' if warm <= 3.0 else 'OVER'}"
+    )
+    print(
+        f"  {n} passages ({len(dyn.envelope_speeds)} grid speeds x {len(dyn.trains)} trains x"
+        f" {len(dyn.models)} models + peak refinement), {dyn.n_modes} modes; speed resolution"
+        f" at the peaks {dyn.refine_step * 3.6:g} km/h; solver DAF accuracy ~1e-4 (solver docs)"
+    )
     for model in ("force", "mass"):
         d = {**EN_40, "analysis": {**EN_40["analysis"], "models": [model]}}
         _, w, r = _timed(d, 1)
         g = r.dynamic.acceleration
-        print(f"  {model:<5} only: warm {w:.3f} s; peak {g.value:.4f} m/s^2 ({g.train},"
-              f" {g.speed * 3.6:.1f} km/h)")
+        print(
+            f"  {model:<5} only: warm {w:.3f} s; peak {g.value:.4f} m/s^2 ({g.train},"
+            f" {g.speed * 3.6:.1f} km/h)"
+        )
     for c in res.checks:
         print(f"  {c.status:<4} {c.name}: {c.value if c.value is None else round(c.value, 4)}")
     bench_en_schemes(repeat)
@@ -112,10 +124,14 @@ def main() -> None:
         times.append(time.perf_counter() - t0)
     warm = statistics.median(times)
     rs = res.range_sweep
-    print(f"full check, default example: first call {first:.3f} s, warm median {warm:.3f} s"
-          f" (target <= 3 s) -> {'OK' if warm <= 3.0 else 'OVER'}")
-    print(f"  range sweep: {len(rs.speeds)} speeds, {rs.n_modes} modes;"
-          f" confirmation spectrum {res.confirmation.settings.n_speeds} speeds x 2 models")
+    print(
+        f"full check, default example: first call {first:.3f} s, warm median {warm:.3f} s"
+        f" (target <= 3 s) -> {'OK' if warm <= 3.0 else 'OVER'}"
+    )
+    print(
+        f"  range sweep: {len(rs.speeds)} speeds, {rs.n_modes} modes;"
+        f" confirmation spectrum {res.confirmation.settings.n_speeds} speeds x 2 models"
+    )
     for c in res.checks:
         print(f"  {c.status:<4} {c.name}: {c.value if c.value is None else round(c.value, 4)}")
     bench_en(repeat)

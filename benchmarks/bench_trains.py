@@ -55,16 +55,17 @@ import math, sys, time, numpy as np
 t = time.perf_counter()
 import solver
 x = np.array([0.0, 3.0, 14.0, 17.0, 20.5, 22.5])
-kw = dict(EI=1e10, rhoA=1.5e4, span=20.0, axle_positions=x, axle_masses=17e3, speeds=[60.0])
-solver.sweep(**kw, model="force")
+kw = dict(EI=1e10, rhoA=1.5e4, span=20.0, axle_positions=x, axle_masses=17e3)
+solver.sweep(**kw, speeds=[60.0, 61.0], model="force")
 a = time.perf_counter() - t
 t = time.perf_counter()
-solver.sweep(**kw, model="mass")
+solver.sweep(**kw, speeds=[60.0, 61.0], model="mass")
 b = time.perf_counter() - t
 t = time.perf_counter()
-solver.simulate(**{k: v for k, v in kw.items() if k != "speeds"}, speed=60.0)
+solver.simulate(**kw, speed=60.0)
 c = time.perf_counter() - t
-print(f"import + force sweep {a:.1f} s, mass sweep {b:.1f} s, simulate {c:.1f} s")
+print(f"import + force sweep {a:.1f} s, mass sweep (lock-step kernel) {b:.1f} s, "
+      f"mass simulate (RK4 kernel) {c:.1f} s")
 """
 
 

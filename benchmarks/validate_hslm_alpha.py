@@ -40,8 +40,12 @@ def main() -> None:
     for i in range(1, 11):
         res = check_bridge(
             {
-                "bridge": {"span": a.span, "EI": EI, "mass_per_length": a.rhoA,
-                           "damping_ratio": a.zeta},
+                "bridge": {
+                    "span": a.span,
+                    "EI": EI,
+                    "mass_per_length": a.rhoA,
+                    "damping_ratio": a.zeta,
+                },
                 "train": {"name": f"HSLM-A{i}"},
                 "analysis": {"n_modes": 3, "confirm": True},
             }

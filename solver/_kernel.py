@@ -718,113 +718,56 @@ def run(
             if st == nst:
                 break  # last node of the piece: evaluated for outputs only
             node += 1
-            # ---- RK4 step ----
+            # ---- RK4 step: three stages through one _rhs call site (an inlined body each) ----
             h2 = 0.5 * h
             for i in range(n):
                 sq[i] = qd[i]
                 sv[i] = qdd[i]
-                tq[i] = q[i] + h2 * qd[i]
-                tv[i] = qd[i] + h2 * qdd[i]
             for k in range(klo, kzh + 1):
                 sz[k] = zd[k]
                 szd[k] = zdd[k]
-                tz[k] = z[k] + h2 * zd[k]
-                tzd[k] = zd[k] + h2 * zdd[k]
             sb2 = sb * ch + cb * sh
             cb2 = cb * ch - sb * sh
-            _rhs(
-                model,
-                eta,
-                sb2,
-                cb2,
-                klo,
-                khi,
-                n,
-                wn,
-                _TQ,
-                _TV,
-                wN,
-                _TZ,
-                _TZD,
-                amp,
-                g,
-                speed,
-                phi,
-                W3,
-                True,
-            )
-            for i in range(n):
-                sq[i] += 2.0 * tv[i]
-                sv[i] += 2.0 * qdd[i]
-            for k in range(klo, kzh + 1):
-                sz[k] += 2.0 * tzd[k]
-                szd[k] += 2.0 * zdd[k]
-            for i in range(n):
-                vv = tv[i]
-                tq[i] = q[i] + h2 * vv
-                tv[i] = qd[i] + h2 * qdd[i]
-            for k in range(klo, kzh + 1):
-                vz = tzd[k]
-                tz[k] = z[k] + h2 * vz
-                tzd[k] = zd[k] + h2 * zdd[k]
-            _rhs(
-                model,
-                eta,
-                sb2,
-                cb2,
-                klo,
-                khi,
-                n,
-                wn,
-                _TQ,
-                _TV,
-                wN,
-                _TZ,
-                _TZD,
-                amp,
-                g,
-                speed,
-                phi,
-                W3,
-                False,
-            )
-            for i in range(n):
-                sq[i] += 2.0 * tv[i]
-                sv[i] += 2.0 * qdd[i]
-            for k in range(klo, kzh + 1):
-                sz[k] += 2.0 * tzd[k]
-                szd[k] += 2.0 * zdd[k]
-            for i in range(n):
-                vv = tv[i]
-                tq[i] = q[i] + h * vv
-                tv[i] = qd[i] + h * qdd[i]
-            for k in range(klo, kzh + 1):
-                vz = tzd[k]
-                tz[k] = z[k] + h * vz
-                tzd[k] = zd[k] + h * zdd[k]
             sb4 = sb2 * ch + cb2 * sh
             cb4 = cb2 * ch - sb2 * sh
-            _rhs(
-                model,
-                eta,
-                sb4,
-                cb4,
-                klo,
-                khi,
-                n,
-                wn,
-                _TQ,
-                _TV,
-                wN,
-                _TZ,
-                _TZD,
-                amp,
-                g,
-                speed,
-                phi,
-                W3,
-                True,
-            )
+            for stg in range(3):
+                c = h2 if stg < 2 else h
+                for i in range(n):
+                    vv = qd[i] if stg == 0 else tv[i]
+                    tq[i] = q[i] + c * vv
+                    tv[i] = qd[i] + c * qdd[i]
+                for k in range(klo, kzh + 1):
+                    vz = zd[k] if stg == 0 else tzd[k]
+                    tz[k] = z[k] + c * vz
+                    tzd[k] = zd[k] + c * zdd[k]
+                _rhs(
+                    model,
+                    eta,
+                    sb2 if stg < 2 else sb4,
+                    cb2 if stg < 2 else cb4,
+                    klo,
+                    khi,
+                    n,
+                    wn,
+                    _TQ,
+                    _TV,
+                    wN,
+                    _TZ,
+                    _TZD,
+                    amp,
+                    g,
+                    speed,
+                    phi,
+                    W3,
+                    stg != 1,
+                )
+                if stg < 2:
+                    for i in range(n):
+                        sq[i] += 2.0 * tv[i]
+                        sv[i] += 2.0 * qdd[i]
+                    for k in range(klo, kzh + 1):
+                        sz[k] += 2.0 * tzd[k]
+                        szd[k] += 2.0 * zdd[k]
             h6 = h / 6.0
             for i in range(n):
                 q[i] += h6 * (sq[i] + tv[i])
