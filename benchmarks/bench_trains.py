@@ -16,7 +16,9 @@ Prints, all measured in this one run:
   one call per speed; generalised only to arbitrary axle positions, at the same cost per step),
   with its accuracy against the same references, and the speed ratio old/new, in wall time
   (default threads) and in single-thread CPU time (the machine may be shared: CPU time is the
-  steadier figure).
+  steadier figure);
+* for context, the 8191338 kernel at OLD_SPP_EQUAL steps per period (about the new accuracy), on
+  the reference subset, scaled to the workload.
 ``--quick`` uses every 4th speed (for a smoke run); ``--no-cold`` skips the cold-compile run.
 """
 
@@ -49,6 +51,9 @@ L, RHOA, F1 = 20.0, 15000.0, 5.0
 EI = (2.0 * F1 * L**2 / math.pi) ** 2 * RHOA
 SPEEDS = np.arange(144, 421) / 3.6  # m/s, 277 speeds
 TRAINS = {i: hslm_a(i) for i in range(1, 11)}
+#: Steps per period at which the 8191338 kernel (peaks at nodes, no refinement) reaches about the
+#: new solver's accuracy: a sampled sinusoid's maximum is off by 1 - cos(pi / spp) ~ 1e-4 at 222.
+OLD_SPP_EQUAL = 240
 
 COLD = """
 import math, sys, time, numpy as np
@@ -99,15 +104,16 @@ def cpu_one_thread(fn):
     return time.thread_time() - t
 
 
-def _old_args(i):
+def _old_args(i, spp=24):
     """Arguments of the 8191338 kernel for HSLM-A{i}: its own setup (omega_i = (i pi/l)^2
-    sqrt(EI/rhoA), h = T_3 / 24, one mass for all axles - every HSLM-A axle has the same load)."""
+    sqrt(EI/rhoA), h = T_3 / spp (its default 24), one mass for all axles - every HSLM-A axle has
+    the same load)."""
     x, p = TRAINS[i]
     p = np.atleast_1d(np.asarray(p, dtype=float))
     if not np.all(p == p[0]):
         raise SystemExit(f"HSLM-A{i}: unequal axle loads; the 8191338 kernel takes one mass")
     omega = np.array([((j + 1) * math.pi / L) ** 2 * math.sqrt(EI / RHOA) for j in range(3)])
-    h = 2.0 * math.pi / omega[-1] / 24
+    h = 2.0 * math.pi / omega[-1] / spp
     return np.ascontiguousarray(x, dtype=float), omega, float(p[0]) / G, h
 
 
@@ -142,9 +148,9 @@ def run_legacy(speeds, model, trains=TRAINS):
     return out, time.perf_counter() - t
 
 
-def legacy_serial(i, speeds, model):
+def legacy_serial(i, speeds, model, spp=24):
     code = _OLD.MODEL_FORCE if model == "force" else _OLD.MODEL_MASS
-    args = _old_args(i)
+    args = _old_args(i, spp)
     return [_old_one(code, args, float(v)) for v in speeds]
 
 
@@ -206,16 +212,14 @@ def main():
     )
     e_ofd = max(err(f_old[i][0], f_ref[i].daf) for i in TRAINS)
     e_ofa = max(err(f_old[i][1], f_ref[i].acc_max) for i in TRAINS)
-    e_omd = max(
-        err(
-            m_old[i][0][sub_idx],
-            solver.sweep(**kw(i), speeds=sub, model="mass", steps_per_period=96).daf,
-        )
-        for i in trains_sub
-    )
+    m_ref = {
+        i: solver.sweep(**kw(i), speeds=sub, model="mass", steps_per_period=96) for i in trains_sub
+    }
+    e_omd = max(err(m_old[i][0][sub_idx], m_ref[i].daf) for i in trains_sub)
+    e_oma = max(err(m_old[i][1][sub_idx], m_ref[i].acc_max) for i in trains_sub)
     print(
         f"  old forces: DAF error {e_ofd:.1e}, acceleration {e_ofa:.1e}; old masses: DAF "
-        f"error {e_omd:.1e} (same references)"
+        f"error {e_omd:.1e}, acceleration {e_oma:.1e} (same references)"
     )
     # single-thread CPU time of both on the same passages (robust to other load on the machine)
     c_fn = cpu_one_thread(
@@ -249,6 +253,42 @@ def main():
         f"target >= 20x the 8191338 kernel on the same passages: "
         f"{'met' if ratio >= 20.0 else 'NOT met'} ({ratio:.1f}x CPU one thread, "
         f"{(t_fo + t_mo) / (t_f + t_m):.1f}x wall)"
+    )
+    equal_accuracy(speeds, sub, sub_idx, trains_sub, f_ref, c_fn, c_mn)
+
+
+def equal_accuracy(speeds, sub, sub_idx, trains_sub, f_ref, c_fn, c_mn):
+    """Context for the ratio: the 8191338 kernel at the step that brings it to the accuracy the
+    new solver has (its peaks are node maxima, so the acceleration needs many more steps), timed
+    on the reference subset (HSLM-A trains_sub x sub speeds) and scaled to the whole workload by
+    the passage count."""
+    spp = OLD_SPP_EQUAL
+    n_sub = len(trains_sub) * sub.size
+    scale = len(TRAINS) * speeds.size / n_sub
+    out = {}
+    for model in ("force", "mass"):
+        ea = ed = 0.0
+        t = time.thread_time()
+        runs = {i: legacy_serial(i, sub, model, spp) for i in trains_sub}
+        cpu = time.thread_time() - t
+        for i in trains_sub:
+            if model == "force":
+                ref_d, ref_a = f_ref[i].daf[sub_idx], f_ref[i].acc_max[sub_idx]
+            else:
+                r = solver.sweep(**kw(i), speeds=sub, model="mass", steps_per_period=96)
+                ref_d, ref_a = r.daf, r.acc_max
+            args = _old_args(i, spp)
+            w = np.array([o[0] for o in runs[i]]) / (args[2] * G * L**3 / (48.0 * EI))
+            a = np.array([o[1] for o in runs[i]])
+            ed = max(ed, err(w, ref_d))
+            ea = max(ea, err(a, ref_a))
+        out[model] = (cpu * scale, ed, ea)
+    (cf, edf, eaf), (cm, edm, eam) = out["force"], out["mass"]
+    print(
+        f"OLD at {spp} steps/period (8191338 kernel, HSLM-A{trains_sub} x {sub.size} speeds, CPU "
+        f"one thread scaled to the workload): forces {cf:.1f} s (DAF error {edf:.1e}, "
+        f"acceleration {eaf:.1e}), masses {cm:.1f} s (DAF {edm:.1e}, acceleration {eam:.1e}); "
+        f"against the new solver at its default: {(cf + cm) / (c_fn + c_mn):.0f}x"
     )
 
 
