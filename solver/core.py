@@ -657,9 +657,11 @@ def simulate(
 #: Moving-mass sweeps: speeds sorted and cut into lock-step batches of at most
 #: min(_BATCH_MAX, max(8, ceil(n_speeds / 4))) speeds (so that threads get work) spanning at most
 #: a factor _BATCH_SPREAD (the batch steps at the distance step of its slowest member, so faster
-#: members take up to this factor more steps than alone: 1.2 measured fastest on the HSLM-A
-#: workload, benchmarks/bench_trains.py).  The cut does not depend on the thread count.
-_BATCH_SPREAD = 1.2
+#: members take up to this factor more steps than alone, against a fixed cost per step shared by
+#: the batch).  Measured on the HSLM-A workload (benchmarks/bench_trains.py speeds, 10 trains,
+#: min of 4): CPU 2.08 s at 1.2, 1.86 s at 1.5, 1.83 s at 2.0, wall time on 2 threads equal
+#: (1.24-1.26 s).  The cut does not depend on the thread count.
+_BATCH_SPREAD = 1.5
 _BATCH_MAX = 128
 #: Lock-step batches only below this many modes (their per-speed cost grows as n^2).
 _BATCH_MODES = 10
