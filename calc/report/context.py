@@ -23,9 +23,10 @@ from calc.report.context_dynamic import dynamic_context
 from calc.report.errors import FormulaError
 from calc.report.inputs_table import INPUT_SECTIONS, InputRow, input_rows
 from calc.report.inputs_table import unit_text as _unit_text
-from calc.report.maths import Typeset, svg_data_uri, typeset
+from calc.report.maths import FormulaFont, Typeset, svg_data_uri, typeset
+from calc.report.maths import formula_font as _formula_font
 
-__all__ = ["build_context"]
+__all__ = ["build_context", "formula_font"]
 
 AXLE_TABLE_MAX = 30
 """Trains with more axles get a summary instead of the table of every axle."""
@@ -88,6 +89,11 @@ def _step(ws: WorkingStep) -> Step:
         ref=ws.ref,
         note=ws.note or "",
     )
+
+
+def formula_font(steps: list[Step]) -> FormulaFont | None:
+    """The formulas of the working ``steps`` as the glyphs of one font (for the PDF)."""
+    return _formula_font([ts for s in steps for ts in s.lines])
 
 
 def _meta(res: CheckResult) -> dict[str, str]:

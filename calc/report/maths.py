@@ -13,6 +13,13 @@ few numbers as WeasyPrint has to read (:func:`compact_path`: no zero-length segm
 where a quadratic's control point is the reflection of the previous one, as TrueType outlines
 have it between implied on-curve points).
 
+For the PDF, :func:`formula_font` turns the formulas of a note into the glyphs of one TrueType
+font (:mod:`calc.report.glyphfont`: the same filled outlines) and each formula into an SVG of one
+``<text>`` of its glyph: WeasyPrint draws a glyph as one text run, where it parses an outline's
+~60 numbers per glyph in Python (the 15 formulas of the default note: 0.5-1 s less rendering).
+The standalone HTML keeps the outline SVGs (an ``<img>`` SVG cannot use the page's fonts in a
+browser).
+
 Threads: ziamath keeps process-wide settings and caches (``ziamath.config``, loaded fonts), so
 typesetting holds :data:`_ZIAMATH_LOCK`. It is pure Python, so the lock costs no parallelism.
 """
@@ -21,17 +28,21 @@ from __future__ import annotations
 
 import base64
 import functools
+import hashlib
 import re
 import threading
 import xml.etree.ElementTree as ET
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from calc.report.errors import FormulaError
 
 __all__ = [
     "FormulaError",
+    "FormulaFont",
     "Typeset",
     "compact_path",
+    "formula_font",
     "svg_data_uri",
     "typeset",
     "unwrap_top_row",
@@ -221,3 +232,70 @@ def _typeset(latex: str, size: float, inline: bool) -> Typeset:
     if not (width > 0 and height > 0):
         raise FormulaError(f"LaTeX {latex!r} gave an empty SVG")
     return Typeset(latex=latex, svg=_compact_svg(svg), width_px=width, height_px=height)
+
+
+FONT_CACHE = 8
+"""Formula fonts kept per process (a note has one)."""
+
+
+@dataclass(frozen=True, eq=False)
+class FormulaFont:
+    """The formulas of one note as the glyphs of a font (see :func:`formula_font`)."""
+
+    family: str
+    """Font family name, unique to the glyphs (a hash of the formulas)."""
+    uri: str
+    """The TrueType font as a ``data:font/ttf;base64,...`` URI (for an ``@font-face`` rule)."""
+    srcs: dict[str, str]
+    """SVG of a formula -> data URI of the SVG that draws its glyph."""
+
+    def src(self, ts: Typeset) -> str:
+        """The image of ``ts`` for the PDF: its glyph, or its outlines when it has none."""
+        return self.srcs.get(ts.svg) or ts.data_uri
+
+
+_SVG_OPEN = re.compile(r"^<svg\b[^>]*>")
+
+
+def formula_font(typesets: Sequence[Typeset]) -> FormulaFont | None:
+    """The formulas ``typesets`` as the glyphs of one font, or None when none can be one.
+
+    A formula whose SVG holds anything else than black filled outlines, or that is too large
+    for the font's coordinates, keeps its outline SVG (:meth:`FormulaFont.src`). The glyph SVG
+    has the formula's own ``<svg>`` element (size and viewBox) and draws the glyph at the origin
+    of the viewBox at scale 1, so it covers the outlines exactly. Cached per process
+    (:data:`FONT_CACHE`); the result is immutable.
+    """
+    unique = tuple(dict.fromkeys(ts.svg for ts in typesets))
+    return _formula_font(unique) if unique else None
+
+
+@functools.lru_cache(maxsize=FONT_CACHE)
+def _formula_font(svgs: tuple[str, ...]) -> FormulaFont | None:
+    from calc.report import glyphfont as gf
+
+    glyphs, kept = [], []
+    for svg in svgs:
+        head = _SVG_OPEN.match(svg)
+        size = _SIZE_RE.match(svg)
+        outline = gf.glyph_outline(svg) if head and size else None
+        advance = round(float(size.group(1)) * gf.UNITS_PER_PX) if size else 0
+        if outline is None or not 0 < advance <= 0xFFFF:
+            continue
+        glyphs.append((outline, advance))
+        kept.append((svg, head.group(0)))
+    if not glyphs:
+        return None
+    family = "bcfm-" + hashlib.sha256("\0".join(svgs).encode("utf-8")).hexdigest()[:16]
+    ys = [p[1] for outline, _ in glyphs for c in outline for p in c]
+    font = gf.build_font(family, glyphs, max(0, max(ys, default=0)), min(0, min(ys, default=0)))
+    px = gf.UNITS_PER_EM / gf.UNITS_PER_PX
+    srcs = {}
+    for i, (svg, head) in enumerate(kept):
+        text = (
+            f'{head}<text x="0" y="0" font-family="{family}" font-size="{px:g}" fill="black">'
+            f"&#x{gf.FIRST_CODEPOINT + i:X};</text></svg>"
+        )
+        srcs[svg] = svg_data_uri(text)
+    uri = "data:font/ttf;base64," + base64.b64encode(font).decode("ascii")
+    return FormulaFont(family=family, uri=uri, srcs=srcs)

@@ -5,7 +5,8 @@ free for Python work that the note needs anyway and that depends on the closed f
 
 1. importing Jinja2 (and compiling the note template), matplotlib, ziamath and WeasyPrint;
 2. typesetting the formulas of the closed-form working (:func:`calc.report.maths.typeset`
-   keeps them) and drawing the figure of the static train position
+   keeps them), building the PDF's font of their glyphs (:func:`calc.report.maths.formula_font`
+   keeps it) and drawing the figure of the static train position
    (:func:`calc.report.plots.train_position_svg` keeps it).
 
 Not done: a first, tiny WeasyPrint document (it would load the fonts once) costs 0.17 s of CPU
@@ -89,10 +90,12 @@ class Prewarm:
         from calc.report import context, plots
 
         res = check_bridge(self._source, confirm=False)
+        steps = []
         for ws in res.working:
             if self._stop.is_set():
                 return False  # stopped part-way: not recorded as done
-            context._step(ws)
+            steps.append(context._step(ws))
+        context.formula_font(steps)
         b, t = res.input.bridge, res.input.train
         plots.train_position_svg(b.span, list(res.k_positions), t.spacing)
         return True

@@ -77,12 +77,25 @@ def _environment_for(directory: str):
     return env
 
 
-def render_html(result: Any) -> str:
-    """The note as one standalone HTML document (CSS inline, images as data URIs)."""
+def render_html(result: Any, *, for_pdf: bool = False) -> str:
+    """The note as one standalone HTML document (CSS inline, images as data URIs).
+
+    for_pdf: the HTML for :func:`render_pdf`: the formulas are drawn as the glyphs of a font
+    built from their outlines (:func:`calc.report.maths.formula_font`; the same shapes, rendered
+    much faster by WeasyPrint). A browser shows formulas only from the default HTML.
+    """
     from calc.report.context import build_context
 
-    ctx = build_context(result)
-    return _environment().get_template(NOTE_TEMPLATE).render(**ctx)
+    return _render_context(build_context(result), for_pdf=for_pdf)
+
+
+def _render_context(ctx: dict[str, Any], *, for_pdf: bool) -> str:
+    font = None
+    if for_pdf:
+        from calc.report.context import formula_font
+
+        font = formula_font(ctx["steps"])
+    return _environment().get_template(NOTE_TEMPLATE).render(**ctx, formula_font=font)
 
 
 @functools.cache
@@ -185,11 +198,13 @@ def write_note(
     for p in (pdf_path, html_path):
         if p is not None:
             check_output_path(p)
-    html = render_html(result)
-    pdf = render_pdf(html) if pdf_path is not None else None
+    from calc.report.context import build_context
+
+    ctx = build_context(result)
+    pdf = render_pdf(_render_context(ctx, for_pdf=True)) if pdf_path is not None else None
     items: list[tuple[str | os.PathLike[str], bytes]] = []
     if html_path is not None:
-        items.append((html_path, html.encode("utf-8")))
+        items.append((html_path, _render_context(ctx, for_pdf=False).encode("utf-8")))
     if pdf_path is not None:
         assert pdf is not None
         items.append((pdf_path, pdf))
