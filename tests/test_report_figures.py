@@ -231,3 +231,63 @@ def test_unwrapping_the_top_row_gives_the_same_svg(latex, inline):
 )
 def test_unwrap_top_row_leaves_other_mathml_alone(mathml):
     assert maths.unwrap_top_row(mathml) == mathml
+
+
+def _painted(svg: str) -> list[tuple[str, dict[str, str]]]:
+    """(tag, own properties) of every painted element in document order: attributes, the
+    universal CSS rule, then the style attribute (CSS order), ids and zero rotations left out."""
+    import xml.etree.ElementTree as ET
+
+    root = ET.fromstring(svg)
+    sheet: dict[str, str] = {}
+    for st in root.iter("{http://www.w3.org/2000/svg}style"):
+        body = re.fullmatch(r"\s*\*\s*\{([^}]*)\}\s*", st.text or "").group(1)
+        sheet = dict(
+            (k.strip(), v.strip()) for k, _, v in (p.partition(":") for p in body.split(";")) if v
+        )
+    out = []
+    for el in root.iter():
+        tag = el.tag.split("}")[-1]
+        if tag not in ("path", "use", "text", "tspan", "rect"):
+            continue
+        props = {k: v for k, v in el.attrib.items() if k not in ("style", "id")}
+        props.update({k: v for k, v in sheet.items() if k not in props})
+        for part in el.get("style", "").split(";"):
+            k, _, v = part.partition(":")
+            if v:
+                props[k.strip()] = v.strip()
+        if re.fullmatch(r"rotate\(-?0 [-0-9.]+ [-0-9.]+\)", props.get("transform", "")):
+            del props["transform"]
+        out.append((tag, props, (el.text or "").strip()))
+    return out
+
+
+def test_lean_svg_keeps_every_painted_element_and_its_properties():
+    """lean_svg drops elements and CSS, never a painted element or one of its properties."""
+    import io
+
+    speeds = [15.0 + 0.5 * i for i in range(100)]
+    daf = [1.0 + 9.0 / (1.0 + (v - 50.0) ** 2) for v in speeds]
+    raw = []
+
+    def keep_raw(fig):
+        buf = io.StringIO()
+        fig.savefig(buf, format="svg", metadata=plots._SVG_METADATA, bbox_inches=None)
+        raw.append(buf.getvalue())
+        return plots.lean_svg(raw[-1])
+
+    mp = pytest.MonkeyPatch()
+    mp.setattr(plots, "_to_svg", keep_raw)
+    try:
+        lean = [
+            plots.daf_spectrum_svg(speeds, daf, daf, {"v_p": 52.0, "v_res": 50.0}),
+            plots.histories_svg([("a", 50.0, [0.0, 1.0, 2.0], [0.0, 1.0, 0.0])], period_1=1.0),
+        ]
+    finally:
+        mp.undo()
+    for before, after in zip(raw, lean, strict=True):
+        assert "<style" in before and "<style" not in after
+        assert re.search(r'\sstyle="', before) and not re.search(r'\sstyle="', after)
+        assert after.count("<g") < before.count("<g")
+        assert _painted(after) == _painted(before)
+        assert plots.lean_svg(after) == after  # nothing left to drop
