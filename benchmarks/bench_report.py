@@ -7,7 +7,8 @@ their ratio, for
 
 * the CLI (``python -m calc.cli examples/default.yaml -o note.pdf``; target <= 5 s), and
 * the stages of one note in a fresh interpreter: check_bridge, render_html (imports of
-  matplotlib and ziamath, formulas, figures), render_pdf (import of WeasyPrint, layout, drawing).
+  matplotlib and ziamath, formulas, figures; the PDF's variant of the HTML where the tree has
+  one), render_pdf (import of WeasyPrint, layout, drawing).
 
 "Cold" means a new interpreter: imports and first-use costs are included, but numba's on-disk
 cache is warm (one untimed run per tree first compiles the kernels into its ``__pycache__``).
@@ -51,8 +52,11 @@ t0 = clock()
 from calc import check_bridge
 res = check_bridge(sys.argv[1], confirm=False if sys.argv[2] == "1" else None)
 t1 = clock()
+import inspect
 from calc.report import render_html, render_pdf
-html = render_html(res)
+# the HTML the PDF is made from (trees with a PDF variant of it: formulas as font glyphs)
+pdf_variant = "for_pdf" in inspect.signature(render_html).parameters
+html = render_html(res, for_pdf=True) if pdf_variant else render_html(res)
 t2 = clock()
 pdf = render_pdf(html)
 t3 = clock()

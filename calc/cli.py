@@ -485,19 +485,22 @@ def _silence_stdout() -> None:
         pass
 
 
-def _prewarm(src: Path) -> Any:
-    """A started :class:`calc.report.prewarm.Prewarm` of the note of ``src`` (None if unavailable)."""
+def _prewarm(src: Path) -> tuple[Any, Any]:
+    """(worker, prewarm) preparing the note of ``src`` during the sweep: a started
+    :class:`calc.report.worker.NoteWorker` (a second process that then renders the note), or
+    where it cannot fork a started :class:`calc.report.prewarm.Prewarm` thread; (None, None)
+    when the report modules are unavailable (the note reports that itself)."""
     try:
         from calc.report.prewarm import Prewarm
-    except ImportError:  # the note reports the missing dependency itself
-        return None
-    return Prewarm.start(src)
+        from calc.report.worker import NoteWorker
+    except ImportError:
+        return None, None
+    worker = NoteWorker.start(src)
+    return (worker, None) if worker is not None else (None, Prewarm.start(src))
 
 
 def _run_check(argv: list[str]) -> int:
     args = _main_parser().parse_args(argv)
-    from calc.api import check_bridge
-
     src = Path(args.input) if args.input else default_example()
     if args.input is not None and not args.input.strip():
         return _fail("INPUT: empty path")
@@ -508,7 +511,18 @@ def _run_check(argv: list[str]) -> int:
     except OutputPathError as exc:
         return _fail(str(exc))
     mode = "off" if args.quiet else "on" if args.progress else "off" if args.json else "auto"
-    warm = _prewarm(src) if targets else None  # the note's imports and formulas, during the sweep
+    # the note's imports, formulas and closed-form figures, during the sweep
+    worker, warm = _prewarm(src) if targets else (None, None)
+    try:
+        return _check_and_write(args, src, targets, mode, worker, warm)
+    finally:
+        if worker is not None:
+            worker.close()
+
+
+def _check_and_write(args, src, targets, mode, worker, warm) -> int:  # type: ignore[no-untyped-def]
+    from calc.api import check_bridge
+
     try:
         res = check_bridge(
             src, confirm=False if args.no_confirm else None, progress=_progress_printer(mode)
@@ -542,7 +556,12 @@ def _run_check(argv: list[str]) -> int:
             return _fail(f"cannot write the note: {exc}", EXIT_NOTE_FAILED)
         paths = {fmt: path for path, fmt in targets}
         try:
-            write_note(res, pdf_path=paths.get("pdf"), html_path=paths.get("html"))
+            write_note(
+                res,
+                pdf_path=paths.get("pdf"),
+                html_path=paths.get("html"),
+                renderer=worker.render if worker is not None else None,
+            )
         except NoteError as exc:
             return _fail(f"cannot write the note: {exc}", EXIT_NOTE_FAILED)
         except OSError as exc:

@@ -108,3 +108,17 @@ def test_pdf_embeds_the_formula_font_and_html_keeps_outlines(tmp_path):
         for f in (page["/Resources"].get("/Font") or {}).values():
             fonts.add(str(f.get_object()["/BaseFont"]))
     assert any("bcfm-" in f for f in fonts), fonts
+
+
+def test_render_pdf_removes_the_font_folder(monkeypatch, tmp_path):
+    """WeasyPrint writes the @font-face font to a temporary directory; render_pdf removes it
+    (the note worker ends with os._exit, where no finaliser runs)."""
+    import tempfile
+
+    from calc import check_bridge
+    from calc.report import render_html, render_pdf
+
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    html = render_html(check_bridge("examples/default.yaml", confirm=False), for_pdf=True)
+    assert render_pdf(html).startswith(b"%PDF-")
+    assert [p for p in tmp_path.iterdir() if p.name.startswith("weasyprint-")] == []

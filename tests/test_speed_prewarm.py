@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from calc import check_bridge
-from calc.report import maths, plots, render_html
+from calc.report import figures_train, maths, plots, render_html
 from calc.report.prewarm import Prewarm
 
 
@@ -16,7 +16,10 @@ def fixed_date(monkeypatch):
 
 def _clear_caches() -> None:
     maths._typeset.cache_clear()
+    maths._formula_font.cache_clear()
     plots._train_position_svg.cache_clear()
+    figures_train._axle_diagram_svg.cache_clear()
+    figures_train._train_spectrum_svg.cache_clear()
 
 
 def test_prewarm_serves_the_formulas_and_changes_nothing(repo, fixed_date):
@@ -32,11 +35,26 @@ def test_prewarm_serves_the_formulas_and_changes_nothing(repo, fixed_date):
     typeset_misses = maths._typeset.cache_info().misses
     figure_misses = plots._train_position_svg.cache_info().misses
     assert typeset_misses >= len(res.working) and figure_misses == 1
+    font_misses = maths._formula_font.cache_info().misses
+    assert font_misses == 1
+    train_misses = [
+        f.cache_info().misses
+        for f in (figures_train._axle_diagram_svg, figures_train._train_spectrum_svg)
+    ]
+    assert train_misses == [1, 1]
     prewarmed = render_html(res)
-    # every formula and the train figure came from the prewarm: no new typesetting
+    pdf_html = render_html(res, for_pdf=True)
+    # every formula, the formula font and the closed-form figures came from the prewarm
     assert maths._typeset.cache_info().misses == typeset_misses
+    assert maths._formula_font.cache_info().misses == font_misses
     assert plots._train_position_svg.cache_info().misses == figure_misses
+    assert [
+        f.cache_info().misses
+        for f in (figures_train._axle_diagram_svg, figures_train._train_spectrum_svg)
+    ] == train_misses
     assert prewarmed == sequential
+    _clear_caches()
+    assert render_html(res, for_pdf=True) == pdf_html
 
 
 def test_prewarm_of_bad_input_is_silent(tmp_path, capsys):

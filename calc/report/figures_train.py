@@ -3,23 +3,36 @@
 Drawn on ``matplotlib.figure.Figure`` objects with the SVG canvas (no pyplot, no global figure
 state), at printed size, with the style of :mod:`calc.report.plots` (deterministic SVG: fixed
 hash salt, no date, text kept as text). Units: metres and newtons in, kN in the labels.
+
+Both figures depend on the closed form only: each is kept per process (the last
+:data:`FIGURE_CACHE` arguments; the CLI's note worker draws them during the sweep).
 """
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 
 from calc.report.plots import _locked, _to_svg, new_figure
 
 __all__ = ["axle_diagram_svg", "train_spectrum_svg"]
 
+FIGURE_CACHE = 16
+"""Figures of each kind kept per process (a note has one)."""
 
-@_locked
+
 def axle_diagram_svg(positions: Sequence[float], loads: Sequence[float], name: str) -> str:
     """The train as axles: one stem per axle at its position [m] behind the leading axle, its
     height the axle load [N] (drawn in kN); the direction of travel is to the left."""
+    return _axle_diagram_svg(
+        tuple(float(v) for v in positions), tuple(float(v) for v in loads), str(name)
+    )
 
-    x = [float(v) for v in positions]
+
+@functools.lru_cache(maxsize=FIGURE_CACHE)
+@_locked
+def _axle_diagram_svg(positions: tuple[float, ...], loads: tuple[float, ...], name: str) -> str:
+    x = list(positions)
     p = [float(v) / 1e3 for v in loads]
     fig = new_figure(1.7)
     ax = fig.add_axes((0.08, 0.27, 0.9, 0.6))
@@ -37,7 +50,6 @@ def axle_diagram_svg(positions: Sequence[float], loads: Sequence[float], name: s
     return _to_svg(fig)
 
 
-@_locked
 def train_spectrum_svg(
     wavelengths: Sequence[float],
     relative: Sequence[float],
@@ -49,6 +61,22 @@ def train_spectrum_svg(
 
     wavelengths, relative, der_factor: the sampled curves; marks: (lambda [m], label) pairs.
     """
+    return _train_spectrum_svg(
+        tuple(float(v) for v in wavelengths),
+        tuple(float(v) for v in relative),
+        tuple(float(v) for v in der_factor),
+        tuple((float(lam), str(label)) for lam, label in marks),
+    )
+
+
+@functools.lru_cache(maxsize=FIGURE_CACHE)
+@_locked
+def _train_spectrum_svg(
+    wavelengths: tuple[float, ...],
+    relative: tuple[float, ...],
+    der_factor: tuple[float, ...],
+    marks: tuple[tuple[float, str], ...],
+) -> str:
 
     fig = new_figure(2.3)
     ax = fig.add_axes((0.08, 0.18, 0.82, 0.66))

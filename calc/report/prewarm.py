@@ -7,7 +7,8 @@ free for Python work that the note needs anyway and that depends on the closed f
 2. typesetting the formulas of the closed-form working (:func:`calc.report.maths.typeset`
    keeps them), building the PDF's font of their glyphs (:func:`calc.report.maths.formula_font`
    keeps it) and drawing the figure of the static train position
-   (:func:`calc.report.plots.train_position_svg` keeps it).
+   (:func:`calc.report.plots.train_position_svg` keeps it);
+3. drawing the train's axle diagram and spectrum (:mod:`calc.report.figures_train` keeps them).
 
 Not done: a first, tiny WeasyPrint document (it would load the fonts once) costs 0.17 s of CPU
 and saves 0.06 s of the note's rendering; when the sweep ends during it, the note waits.
@@ -53,7 +54,7 @@ class Prewarm:
         warm._thread.start()
         return warm
 
-    STAGES = ("imports", "closed form")
+    STAGES = ("imports", "closed form", "train figures")
     """The stages, in the order they run."""
 
     def finish(self, *, wait_all: bool = False) -> None:
@@ -63,9 +64,13 @@ class Prewarm:
             self._stop.set()
         self._thread.join()
 
+    def run_all(self) -> None:
+        """Run every stage in the calling thread (no thread; the note worker's process)."""
+        self._run()
+
     def _run(self) -> None:
         try:
-            stages = (self._imports, self._closed_form)
+            stages = (self._imports, self._closed_form, self._train_figures)
             for name, stage in zip(self.STAGES, stages, strict=True):
                 if self._stop.is_set():
                     return
@@ -90,6 +95,7 @@ class Prewarm:
         from calc.report import context, plots
 
         res = check_bridge(self._source, confirm=False)
+        self._closed = res
         steps = []
         for ws in res.working:
             if self._stop.is_set():
@@ -98,4 +104,14 @@ class Prewarm:
         context.formula_font(steps)
         b, t = res.input.bridge, res.input.train
         plots.train_position_svg(b.span, list(res.k_positions), t.spacing)
+        return True
+
+    def _train_figures(self) -> bool:
+        from calc.report import context
+
+        res = getattr(self, "_closed", None)
+        if res is None:
+            return False
+        context._train(res)
+        context._wavelengths(res)
         return True

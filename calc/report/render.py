@@ -17,7 +17,9 @@ import base64
 import binascii
 import functools
 import os
+import shutil
 import urllib.parse
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -28,6 +30,7 @@ __all__ = [
     "FormulaError",
     "NoteError",
     "render_html",
+    "render_note",
     "render_pdf",
     "templates_dir",
     "write_note",
@@ -159,17 +162,33 @@ def render_pdf(html: str) -> bytes:
     rendering is warning-free on every machine.
     """
     import weasyprint
+    from weasyprint.text.fonts import FontConfiguration
     from weasyprint.urls import FatalURLFetchingError
 
+    fonts = FontConfiguration()
     try:
         doc = weasyprint.HTML(string=html, base_url=None, url_fetcher=DataOnlyFetcher())
-        pdf = doc.write_pdf(full_fonts=not _can_subset_fonts())
+        pdf = doc.write_pdf(font_config=fonts, full_fonts=not _can_subset_fonts())
     except FatalURLFetchingError as exc:  # a BaseException in WeasyPrint: convert it
         cause = exc.__cause__ or exc
         raise NoteError(f"the note refers to a resource it may not load: {cause}") from None
+    finally:
+        _remove_font_folder(fonts)
     if not pdf or not pdf.startswith(b"%PDF-"):
         raise NoteError("WeasyPrint produced no PDF")
     return pdf
+
+
+def _remove_font_folder(fonts: Any) -> None:
+    """Remove the directory WeasyPrint wrote the ``@font-face`` fonts to (the formula font).
+
+    WeasyPrint removes it when its FontConfiguration is garbage-collected; a document keeps that
+    in a reference cycle, so without this the directory would live until the interpreter exits,
+    and a process that ends with ``os._exit`` (the note worker) would leave it behind.
+    """
+    folder = getattr(fonts, "_folder", None)
+    if folder is not None:
+        shutil.rmtree(folder, ignore_errors=True)
 
 
 def atomic_write(path: str | os.PathLike[str], data: bytes) -> None:
@@ -179,17 +198,32 @@ def atomic_write(path: str | os.PathLike[str], data: bytes) -> None:
     _write(path, data)
 
 
+def render_note(result: Any, *, pdf: bool, html: bool) -> tuple[bytes | None, str | None]:
+    """The note of ``result`` as (PDF bytes or None, standalone HTML or None), in memory; the
+    context (formulas, figures) is built once for both."""
+    from calc.report.context import build_context
+
+    ctx = build_context(result)
+    pdf_bytes = render_pdf(_render_context(ctx, for_pdf=True)) if pdf else None
+    html_text = _render_context(ctx, for_pdf=False) if html else None
+    return pdf_bytes, html_text
+
+
 def write_note(
     result: Any,
     *,
     pdf_path: str | os.PathLike[str] | None = None,
     html_path: str | os.PathLike[str] | None = None,
+    renderer: Callable[..., tuple[bytes | None, str | None]] | None = None,
 ) -> None:
     """Render the note of ``result`` and write it as PDF and/or standalone HTML.
 
     Everything is rendered in memory first; only then are the files written, all or nothing
     (:func:`calc.fileio.write_files`). A failed rendering or a bad path leaves any previous
     note in place and no temporary file behind.
+
+    renderer: called as ``renderer(result, pdf=bool, html=bool)`` instead of
+    :func:`render_note` (the CLI's :class:`calc.report.worker.NoteWorker`); same return value.
     """
     from calc.fileio import check_output_path, write_files
 
@@ -198,13 +232,13 @@ def write_note(
     for p in (pdf_path, html_path):
         if p is not None:
             check_output_path(p)
-    from calc.report.context import build_context
-
-    ctx = build_context(result)
-    pdf = render_pdf(_render_context(ctx, for_pdf=True)) if pdf_path is not None else None
+    pdf, html = (renderer or render_note)(
+        result, pdf=pdf_path is not None, html=html_path is not None
+    )
     items: list[tuple[str | os.PathLike[str], bytes]] = []
     if html_path is not None:
-        items.append((html_path, _render_context(ctx, for_pdf=False).encode("utf-8")))
+        assert html is not None
+        items.append((html_path, html.encode("utf-8")))
     if pdf_path is not None:
         assert pdf is not None
         items.append((pdf_path, pdf))

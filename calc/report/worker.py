@@ -1,0 +1,128 @@
+"""The note rendered in a second process, prepared there while the sweep runs in this one.
+
+A thread (:class:`calc.report.prewarm.Prewarm`) can prepare the note only while the sweep's
+kernels release the GIL; the numba cache load, the imports and the Python parts of the sweep
+hold it, so on two cores the thread and the sweep take turns. A forked process has its own
+interpreter: it imports Jinja2, matplotlib, ziamath and WeasyPrint, typesets the formulas and
+draws the closed-form figures (the same stages as the prewarm) on the other core, then waits
+for the result, renders the note (:func:`calc.report.render.render_note`) and sends back the
+PDF bytes and/or the HTML text. The files are written by the calling process, as before.
+
+The result crosses the pipe pickled (~60 kB for the default example); the note is the same
+as one rendered in this process (``tests/test_report_worker.py``). Any failure of the worker
+other than a :class:`NoteError` (it died, could not start, raised something else) makes
+:meth:`NoteWorker.render` render in this process instead, so errors read as they always did.
+
+Fork only: the worker is started by ``os.fork`` (multiprocessing's "fork" context) and only
+while this process runs a single thread (forking a threaded process can copy a held lock);
+:meth:`NoteWorker.start` returns None otherwise, and the caller uses the thread prewarm.
+
+Use::
+
+    worker = NoteWorker.start(source, pdf=True, html=False)   # before check_bridge(source)
+    res = check_bridge(source)
+    write_note(res, pdf_path=..., renderer=worker.render)
+    worker.close()
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+from pathlib import Path
+from typing import Any
+
+from calc.report.errors import NoteError
+
+__all__ = ["NoteWorker"]
+
+
+class NoteWorker:
+    """A forked process that prepares and renders the note of one result (see module doc)."""
+
+    def __init__(self, process: Any, conn: Any) -> None:
+        self._process = process
+        self._conn = conn
+        self._used = False
+
+    @classmethod
+    def start(cls, source: str | Path | Any) -> NoteWorker | None:
+        """A started worker for the note of ``source`` (what check_bridge is given), or None
+        when this platform or process cannot fork safely."""
+        if not hasattr(os, "fork") or threading.active_count() != 1:
+            return None
+        try:
+            import multiprocessing
+
+            mp = multiprocessing.get_context("fork")
+            here, there = mp.Pipe()
+            proc = mp.Process(target=_serve, args=(there, source), name="note-worker", daemon=True)
+            proc.start()
+        except (OSError, ValueError, RuntimeError):
+            return None
+        there.close()
+        return cls(proc, here)
+
+    def render(self, result: Any, *, pdf: bool, html: bool) -> tuple[bytes | None, str | None]:
+        """The note of ``result`` (as :func:`calc.report.render.render_note`), rendered by the
+        worker; in this process if the worker fails. Once per worker."""
+        from calc.report.render import render_note
+
+        if self._used:
+            return render_note(result, pdf=pdf, html=html)
+        self._used = True
+        try:
+            self._conn.send((result, pdf, html))
+            reply = self._conn.recv()
+        except (OSError, EOFError, ValueError):
+            reply = None
+        finally:
+            self.close()
+        if isinstance(reply, tuple) and reply and reply[0] == "ok":
+            return reply[1], reply[2]
+        if isinstance(reply, tuple) and reply and reply[0] == "note-error":
+            raise NoteError(reply[1])
+        return render_note(result, pdf=pdf, html=html)
+
+    def close(self) -> None:
+        """Stop the worker: one that got no job is terminated (its preparation is of no use);
+        one that answered exits by itself. Reaps the process."""
+        try:
+            self._conn.close()
+        except OSError:
+            pass
+        if not self._used and self._process.is_alive():
+            self._process.terminate()
+        self._process.join(timeout=5.0)
+        if self._process.is_alive():  # pragma: no cover - a worker stuck in rendering
+            self._process.kill()
+            self._process.join()
+
+
+def _serve(conn: Any, source: Any) -> None:
+    """The worker: prepare the note of ``source``, then render the result it is sent."""
+    try:
+        from calc.report.prewarm import Prewarm
+
+        Prewarm(source).run_all()
+        try:
+            job = conn.recv()
+        except (EOFError, OSError):
+            return
+        result, pdf, html = job
+        from calc.report.render import render_note
+
+        try:
+            reply: tuple[Any, ...] = ("ok", *render_note(result, pdf=pdf, html=html))
+        except NoteError as exc:
+            reply = ("note-error", str(exc))
+        except Exception as exc:  # noqa: BLE001 - the caller renders again and reports it
+            reply = ("error", repr(exc))
+        conn.send(reply)
+    except BaseException:  # noqa: BLE001 - Ctrl-C, a closed pipe: the caller falls back
+        return
+    finally:
+        try:
+            conn.close()
+        except OSError:
+            pass

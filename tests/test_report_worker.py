@@ -1,0 +1,98 @@
+"""The CLI's note worker (calc.report.worker): a forked process renders the note of this one.
+
+The note it sends back is the note rendered here; a worker that dies or fails is replaced by
+rendering here, and a NoteError in the worker reads as the same NoteError here.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import signal
+import threading
+from pathlib import Path
+
+import pytest
+
+pypdf = pytest.importorskip("pypdf")
+
+from calc import check_bridge  # noqa: E402
+from calc.report import NoteError, render_note  # noqa: E402
+from calc.report import render as render_mod  # noqa: E402
+from calc.report.worker import NoteWorker  # noqa: E402
+
+pytestmark = pytest.mark.skipif(not hasattr(os, "fork"), reason="the worker forks")
+
+
+@pytest.fixture
+def fixed_date(monkeypatch):
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", "1700000000")
+
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def result():
+    return check_bridge(ROOT / "examples" / "default.yaml", confirm=False)
+
+
+def _start(source) -> NoteWorker:
+    if threading.active_count() != 1:
+        pytest.skip("another thread runs in this process: the worker does not fork")
+    w = NoteWorker.start(source)
+    assert w is not None
+    return w
+
+
+def _text(pdf: bytes) -> str:
+    reader = pypdf.PdfReader(io.BytesIO(pdf))
+    return " ".join(" ".join(p.extract_text() or "" for p in reader.pages).split())
+
+
+def test_worker_note_is_the_note_rendered_here(repo, result, fixed_date):
+    w = _start(repo / "examples" / "default.yaml")
+    pdf, html = w.render(result, pdf=True, html=True)
+    want_pdf, want_html = render_note(result, pdf=True, html=True)
+    assert html == want_html
+    assert pdf.startswith(b"%PDF-") and _text(pdf) == _text(want_pdf)
+    assert not w._process.is_alive()
+
+
+def test_a_dead_worker_is_replaced_by_rendering_here(repo, result, fixed_date):
+    w = _start(repo / "examples" / "default.yaml")
+    os.kill(w._process.pid, signal.SIGKILL)
+    w._process.join()
+    pdf, html = w.render(result, pdf=False, html=True)
+    assert pdf is None and html == render_note(result, pdf=False, html=True)[1]
+
+
+def test_a_note_error_in_the_worker_is_raised_here(repo, result, monkeypatch):
+    def broken(html):
+        raise NoteError("the note refers to a resource it may not load: x")
+
+    monkeypatch.setattr(render_mod, "render_pdf", broken)  # before the fork: the worker has it
+    w = _start(repo / "examples" / "default.yaml")
+    with pytest.raises(NoteError, match="may not load: x"):
+        w.render(result, pdf=True, html=False)
+
+
+def test_a_worker_without_a_job_is_stopped_when_closed(repo):
+    """(check_bridge failed: the note is not written) close does not wait for the preparation."""
+    import time
+
+    w = _start(repo / "examples" / "default.yaml")
+    t0 = time.perf_counter()
+    w.close()
+    assert not w._process.is_alive() and time.perf_counter() - t0 < 2.0
+
+
+def test_no_fork_while_other_threads_run(repo):
+    stop = threading.Event()
+    t = threading.Thread(target=stop.wait)
+    t.start()
+    try:
+        assert NoteWorker.start(repo / "examples" / "default.yaml") is None
+    finally:
+        stop.set()
+        t.join()
