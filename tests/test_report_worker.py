@@ -96,3 +96,13 @@ def test_no_fork_while_other_threads_run(repo):
     finally:
         stop.set()
         t.join()
+
+
+def test_bad_input_with_a_note_asked_prints_one_line(run_cli, tmp_path):
+    """The worker, stopped right after it was started (the input is invalid), says nothing."""
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("- 1\n- 2\n")
+    for _ in range(3):
+        r = run_cli([str(bad), "--no-confirm", "-o", "n.pdf"], cwd=tmp_path)
+        assert r.returncode == 2
+        assert len(r.stderr.strip().splitlines()) == 1 and "Traceback" not in r.stderr

@@ -13,9 +13,11 @@ as one rendered in this process (``tests/test_report_worker.py``). Any failure o
 other than a :class:`NoteError` (it died, could not start, raised something else) makes
 :meth:`NoteWorker.render` render in this process instead, so errors read as they always did.
 
-Fork only: the worker is started by ``os.fork`` (multiprocessing's "fork" context) and only
-while this process runs a single thread (forking a threaded process can copy a held lock);
-:meth:`NoteWorker.start` returns None otherwise, and the caller uses the thread prewarm.
+Fork only: the worker is started by ``os.fork`` (multiprocessing's "fork" context), from the
+main thread and only while this process runs a single thread (forking a threaded process can
+copy a held lock); :meth:`NoteWorker.start` returns None otherwise, and the caller uses the
+thread prewarm. The worker takes the default SIGTERM action and ignores SIGINT: stopping it
+prints nothing, and Ctrl-C is this process's to handle.
 
 Use::
 
@@ -49,18 +51,30 @@ class NoteWorker:
     def start(cls, source: str | Path | Any) -> NoteWorker | None:
         """A started worker for the note of ``source`` (what check_bridge is given), or None
         when this platform or process cannot fork safely."""
-        if not hasattr(os, "fork") or threading.active_count() != 1:
+        if not hasattr(os, "fork") or threading.current_thread() is not threading.main_thread():
             return None
-        try:
-            import multiprocessing
+        if threading.active_count() != 1:
+            return None
+        import multiprocessing
+        import signal
 
-            mp = multiprocessing.get_context("fork")
-            here, there = mp.Pipe()
-            proc = mp.Process(target=_serve, args=(there, source), name="note-worker", daemon=True)
+        mp = multiprocessing.get_context("fork")
+        here, there = mp.Pipe()
+        proc = mp.Process(target=_serve, args=(there, source), name="note-worker", daemon=True)
+        # The worker is born with the default SIGTERM action and ignores SIGINT: stopping it
+        # (close, or multiprocessing's exit handler) ends it silently, and Ctrl-C is handled
+        # here; this process's own handlers are back as soon as the fork returns.
+        saved = signal.signal(signal.SIGTERM, signal.SIG_DFL), signal.signal(
+            signal.SIGINT, signal.SIG_IGN
+        )
+        try:
             proc.start()
         except (OSError, ValueError, RuntimeError):
             return None
-        there.close()
+        finally:
+            signal.signal(signal.SIGTERM, saved[0])
+            signal.signal(signal.SIGINT, saved[1])
+            there.close()
         return cls(proc, here)
 
     def render(self, result: Any, *, pdf: bool, html: bool) -> tuple[bytes | None, str | None]:
