@@ -15,7 +15,9 @@ from __future__ import annotations
 
 import base64
 import binascii
+import contextlib
 import functools
+import gc
 import os
 import shutil
 import urllib.parse
@@ -31,6 +33,7 @@ __all__ = [
     "NoteError",
     "render_html",
     "render_note",
+    "render_note_html",
     "render_pdf",
     "templates_dir",
     "write_note",
@@ -168,7 +171,8 @@ def render_pdf(html: str) -> bytes:
     fonts = FontConfiguration()
     try:
         doc = weasyprint.HTML(string=html, base_url=None, url_fetcher=DataOnlyFetcher())
-        pdf = doc.write_pdf(font_config=fonts, full_fonts=not _can_subset_fonts())
+        with _frozen_heap():
+            pdf = doc.write_pdf(font_config=fonts, full_fonts=not _can_subset_fonts())
     except FatalURLFetchingError as exc:  # a BaseException in WeasyPrint: convert it
         cause = exc.__cause__ or exc
         raise NoteError(f"the note refers to a resource it may not load: {cause}") from None
@@ -198,15 +202,42 @@ def atomic_write(path: str | os.PathLike[str], data: bytes) -> None:
     _write(path, data)
 
 
-def render_note(result: Any, *, pdf: bool, html: bool) -> tuple[bytes | None, str | None]:
-    """The note of ``result`` as (PDF bytes or None, standalone HTML or None), in memory; the
+@contextlib.contextmanager
+def _frozen_heap():
+    """Leave the objects alive now out of the garbage collector's scans while the note renders.
+
+    WeasyPrint and matplotlib allocate many objects that survive a while, so the collector
+    often scans its oldest generation: every object of the process, ~240,000 after a check
+    (numba, scipy, the result). ``gc.freeze`` moves those to the permanent generation for the
+    time of the rendering (``gc.unfreeze`` puts them back): the first render_pdf of the default
+    note after its check in one process, 4 alternating runs, median 3.03 -> 2.39 s CPU (in the
+    CLI's fresh note worker no difference measured). Collection is unchanged for the objects
+    the rendering makes. Process-wide, but harmless when notes render in several threads: an
+    early unfreeze only gives back the scans, and frozen objects are collected once unfrozen.
+    """
+    gc.freeze()
+    try:
+        yield
+    finally:
+        gc.unfreeze()
+
+
+def render_note_html(result: Any, *, pdf: bool, html: bool) -> tuple[str | None, str | None]:
+    """(the HTML the PDF is made from or None, the standalone HTML or None) of ``result``; the
     context (formulas, figures) is built once for both."""
     from calc.report.context import build_context
 
-    ctx = build_context(result)
-    pdf_bytes = render_pdf(_render_context(ctx, for_pdf=True)) if pdf else None
-    html_text = _render_context(ctx, for_pdf=False) if html else None
-    return pdf_bytes, html_text
+    with _frozen_heap():
+        ctx = build_context(result)
+        for_pdf = _render_context(ctx, for_pdf=True) if pdf else None
+        standalone = _render_context(ctx, for_pdf=False) if html else None
+    return for_pdf, standalone
+
+
+def render_note(result: Any, *, pdf: bool, html: bool) -> tuple[bytes | None, str | None]:
+    """The note of ``result`` as (PDF bytes or None, standalone HTML or None), in memory."""
+    for_pdf, standalone = render_note_html(result, pdf=pdf, html=html)
+    return (render_pdf(for_pdf) if for_pdf is not None else None), standalone
 
 
 def write_note(
