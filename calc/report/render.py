@@ -15,9 +15,13 @@ from __future__ import annotations
 
 import base64
 import binascii
+import contextlib
 import functools
+import gc
 import os
+import shutil
 import urllib.parse
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -28,6 +32,8 @@ __all__ = [
     "FormulaError",
     "NoteError",
     "render_html",
+    "render_note",
+    "render_note_html",
     "render_pdf",
     "templates_dir",
     "write_note",
@@ -77,12 +83,25 @@ def _environment_for(directory: str):
     return env
 
 
-def render_html(result: Any) -> str:
-    """The note as one standalone HTML document (CSS inline, images as data URIs)."""
+def render_html(result: Any, *, for_pdf: bool = False) -> str:
+    """The note as one standalone HTML document (CSS inline, images as data URIs).
+
+    for_pdf: the HTML for :func:`render_pdf`: the formulas are drawn as the glyphs of a font
+    built from their outlines (:func:`calc.report.maths.formula_font`; the same shapes, rendered
+    much faster by WeasyPrint). A browser shows formulas only from the default HTML.
+    """
     from calc.report.context import build_context
 
-    ctx = build_context(result)
-    return _environment().get_template(NOTE_TEMPLATE).render(**ctx)
+    return _render_context(build_context(result), for_pdf=for_pdf)
+
+
+def _render_context(ctx: dict[str, Any], *, for_pdf: bool) -> str:
+    font = None
+    if for_pdf:
+        from calc.report.context import formula_font
+
+        font = formula_font(ctx["steps"])
+    return _environment().get_template(NOTE_TEMPLATE).render(**ctx, formula_font=font)
 
 
 @functools.cache
@@ -146,17 +165,34 @@ def render_pdf(html: str) -> bytes:
     rendering is warning-free on every machine.
     """
     import weasyprint
+    from weasyprint.text.fonts import FontConfiguration
     from weasyprint.urls import FatalURLFetchingError
 
+    fonts = FontConfiguration()
     try:
         doc = weasyprint.HTML(string=html, base_url=None, url_fetcher=DataOnlyFetcher())
-        pdf = doc.write_pdf(full_fonts=not _can_subset_fonts())
+        with _frozen_heap():
+            pdf = doc.write_pdf(font_config=fonts, full_fonts=not _can_subset_fonts())
     except FatalURLFetchingError as exc:  # a BaseException in WeasyPrint: convert it
         cause = exc.__cause__ or exc
         raise NoteError(f"the note refers to a resource it may not load: {cause}") from None
+    finally:
+        _remove_font_folder(fonts)
     if not pdf or not pdf.startswith(b"%PDF-"):
         raise NoteError("WeasyPrint produced no PDF")
     return pdf
+
+
+def _remove_font_folder(fonts: Any) -> None:
+    """Remove the directory WeasyPrint wrote the ``@font-face`` fonts to (the formula font).
+
+    WeasyPrint removes it when its FontConfiguration is garbage-collected; a document keeps that
+    in a reference cycle, so without this the directory would live until the interpreter exits,
+    and a process that ends with ``os._exit`` (the note worker) would leave it behind.
+    """
+    folder = getattr(fonts, "_folder", None)
+    if folder is not None:
+        shutil.rmtree(folder, ignore_errors=True)
 
 
 def atomic_write(path: str | os.PathLike[str], data: bytes) -> None:
@@ -166,17 +202,59 @@ def atomic_write(path: str | os.PathLike[str], data: bytes) -> None:
     _write(path, data)
 
 
+@contextlib.contextmanager
+def _frozen_heap():
+    """Leave the objects alive now out of the garbage collector's scans while the note renders.
+
+    WeasyPrint and matplotlib allocate many objects that survive a while, so the collector
+    often scans its oldest generation: every object of the process, ~240,000 after a check
+    (numba, scipy, the result). ``gc.freeze`` moves those to the permanent generation for the
+    time of the rendering (``gc.unfreeze`` puts them back): the first render_pdf of the default
+    note after its check in one process, 4 alternating runs, median 3.03 -> 2.39 s CPU (in the
+    CLI's fresh note worker no difference measured). Collection is unchanged for the objects
+    the rendering makes. Process-wide, but harmless when notes render in several threads: an
+    early unfreeze only gives back the scans, and frozen objects are collected once unfrozen.
+    """
+    gc.freeze()
+    try:
+        yield
+    finally:
+        gc.unfreeze()
+
+
+def render_note_html(result: Any, *, pdf: bool, html: bool) -> tuple[str | None, str | None]:
+    """(the HTML the PDF is made from or None, the standalone HTML or None) of ``result``; the
+    context (formulas, figures) is built once for both."""
+    from calc.report.context import build_context
+
+    with _frozen_heap():
+        ctx = build_context(result)
+        for_pdf = _render_context(ctx, for_pdf=True) if pdf else None
+        standalone = _render_context(ctx, for_pdf=False) if html else None
+    return for_pdf, standalone
+
+
+def render_note(result: Any, *, pdf: bool, html: bool) -> tuple[bytes | None, str | None]:
+    """The note of ``result`` as (PDF bytes or None, standalone HTML or None), in memory."""
+    for_pdf, standalone = render_note_html(result, pdf=pdf, html=html)
+    return (render_pdf(for_pdf) if for_pdf is not None else None), standalone
+
+
 def write_note(
     result: Any,
     *,
     pdf_path: str | os.PathLike[str] | None = None,
     html_path: str | os.PathLike[str] | None = None,
+    renderer: Callable[..., tuple[bytes | None, str | None]] | None = None,
 ) -> None:
     """Render the note of ``result`` and write it as PDF and/or standalone HTML.
 
     Everything is rendered in memory first; only then are the files written, all or nothing
     (:func:`calc.fileio.write_files`). A failed rendering or a bad path leaves any previous
     note in place and no temporary file behind.
+
+    renderer: called as ``renderer(result, pdf=bool, html=bool)`` instead of
+    :func:`render_note` (the CLI's :class:`calc.report.worker.NoteWorker`); same return value.
     """
     from calc.fileio import check_output_path, write_files
 
@@ -185,10 +263,12 @@ def write_note(
     for p in (pdf_path, html_path):
         if p is not None:
             check_output_path(p)
-    html = render_html(result)
-    pdf = render_pdf(html) if pdf_path is not None else None
+    pdf, html = (renderer or render_note)(
+        result, pdf=pdf_path is not None, html=html_path is not None
+    )
     items: list[tuple[str | os.PathLike[str], bytes]] = []
     if html_path is not None:
+        assert html is not None
         items.append((html_path, html.encode("utf-8")))
     if pdf_path is not None:
         assert pdf is not None
