@@ -235,40 +235,10 @@ def _rhs(
 
 
 @njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
-def _chol(G, m):
-    """Cholesky factor (lower, in place) of the SPD m x m leading block of G."""
-    for a in range(m):
-        sacc = G[a, a]
-        for e in range(a):
-            sacc -= G[a, e] * G[a, e]
-        d = math.sqrt(sacc)
-        G[a, a] = d
-        for b in range(a + 1, m):
-            s2 = G[b, a]
-            for e in range(a):
-                s2 -= G[b, e] * G[a, e]
-            G[b, a] = s2 / d
-
-
-@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
-def _chol_solve(G, m, rr):
-    """Solve (L L^T) y = rr in place, L the lower factor left in G by _chol."""
-    for a in range(m):
-        sacc = rr[a]
-        for e in range(a):
-            sacc -= G[a, e] * rr[e]
-        rr[a] = sacc / G[a, a]
-    for a in range(m - 1, -1, -1):
-        sacc = rr[a]
-        for e in range(a + 1, m):
-            sacc -= G[e, a] * rr[e]
-        rr[a] = sacc / G[a, a]
-
-
-@njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
 def _chol_w(W, sl, m):
-    """_chol on the matrix W[sl] of a workspace (indexed in place: no view, whose creation
-    would cost reference counting at every call from the inlined _rhs)."""
+    """Cholesky factor (lower, in place) of the SPD m x m leading block of the matrix W[sl] of a
+    workspace (indexed in place: no view, whose creation would cost reference counting at every
+    call from the inlined _rhs)."""
     for a in range(m):
         sacc = W[sl, a, a]
         for e in range(a):
@@ -284,7 +254,7 @@ def _chol_w(W, sl, m):
 
 @njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
 def _chol_solve_w(W, sl, m, V, row):
-    """_chol_solve with the factor W[sl] and the right-hand side V[row] (in place)."""
+    """Solve (L L^T) y = V[row] in place, L the lower factor left in W[sl] by _chol_w."""
     for a in range(m):
         sacc = V[row, a]
         for e in range(a):
@@ -841,7 +811,8 @@ def run_force(
     at most h_target and advanced by the exact one-step maps of _mode_step (no truncation error;
     the load coefficients rotate exactly from step to step).  The step only sets where the
     history is sampled: w_max is refined between nodes by the quintic Hermite interpolant of
-    (w, dw/dt, d2w/dt2), acc_max by that of (acc, jerk, snap), all exact at the nodes.  Same outputs and node layout as ``run``.
+    (w, dw/dt, d2w/dt2), acc_max by that of (acc, jerk, snap), all exact at the nodes.  Same
+    outputs and node layout as ``run``.
     """
     N = x.shape[0]
     t_a, t_b, ns, klo_a, khi_a, n_forced = pieces(x, span, speed, h_target, tail_time)
@@ -1012,18 +983,9 @@ def _modal_at(c1, s1, Zre, Zim, n, amp, kk, g, W, A, C, F, Lf, o):
             A[o, i, j] = aij * kk[j] * kk[j]
             C[o, i, j] = -a2 * kk[j] * (W[1, i + j + 2] + sg * W[1, abs(d)])
             Lf[o, i, j] = aij + (1.0 if i == j else 0.0)
-    # Cholesky of I + A in place (lower), diagonal stored as reciprocals (for _batch_rhs)
-    for a in range(n):
-        sacc = Lf[o, a, a]
-        for e in range(a):
-            sacc -= Lf[o, a, e] * Lf[o, a, e]
-        dinv = 1.0 / math.sqrt(sacc)
-        Lf[o, a, a] = dinv
-        for b in range(a + 1, n):
-            s2 = Lf[o, b, a]
-            for e in range(a):
-                s2 -= Lf[o, b, e] * Lf[o, a, e]
-            Lf[o, b, a] = s2 * dinv
+    _chol_w(Lf, o, n)
+    for i in range(n):
+        Lf[o, i, i] = 1.0 / Lf[o, i, i]  # reciprocal diagonal, for _batch_rhs
 
 
 @njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=True)
@@ -1090,7 +1052,8 @@ def run_mass_batch(n, x, span, rhoA, omega, zeta, mass, g, speeds, ds_target):
     entry/exit distances x_k and x_k + l, steps <= ds_target), so the mode shapes at the axles and
     the modal matrices of Eq. (10)-(17) with their Cholesky factor are computed once per stage
     position for the whole batch; each speed then advances by Butcher's 6th-order method
-    (_RK6_A/_RK6_B; stage positions 0, 1/3, 1/2, 2/3, 1 of the step) in time with h = ds / v (the paper's M q'' + C q' + K q = F form, K = v^2 x the A k^2 term).  State arrays
+    (_RK6_A/_RK6_B; stage positions 0, 1/3, 1/2, 2/3, 1 of the step) in time with h = ds / v
+    (the paper's M q'' + C q' + K q = F form, K = v^2 x the A k^2 term).  State arrays
     are (n, G) with the speeds innermost, so the per-speed arithmetic vectorises.  ds_target
     must be <= the distance step every speed of the batch needs (solver.core's ds_batch).
     """

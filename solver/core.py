@@ -361,10 +361,17 @@ def _rk4_steps_per_period(spp, omega_top, t_pass):
     spp_eff = spp * max(1, n_p / RK4_REF_PERIODS)^(1/4): measured DAF error then <= 6e-5 on both
     (tests/test_solver_convergence.py).  The moving-force model is exact and does not use this.
     """
+    return _long_passage_spp(spp, omega_top, t_pass, 4)
+
+
+def _long_passage_spp(spp, omega_top, t_pass, order):
+    """spp raised for a passage of n_p > RK4_REF_PERIODS periods of the top mode by a method of
+    ``order``: its phase error per period falls as spp^-order, so holding n_p / spp^order at
+    RK4_REF_PERIODS / spp^order gives spp * (n_p / RK4_REF_PERIODS)^(1/order)."""
     n_p = t_pass * omega_top / (2.0 * math.pi)
     if n_p <= RK4_REF_PERIODS:
         return spp
-    return int(math.ceil(spp * (n_p / RK4_REF_PERIODS) ** 0.25))
+    return int(math.ceil(spp * (n_p / RK4_REF_PERIODS) ** (1.0 / order)))
 
 
 #: Moving-force sweeps sample each passage at this fraction of the steps per period (24 -> 8):
@@ -383,15 +390,11 @@ def _rk6_steps_per_period(spp, omega_top, t_pass):
     """Steps per period of the top mode for the 6th-order lock-step kernel (run_mass_batch).
 
     RK6_STEP_FRACTION of the RK4 count (at least 8), raised on long passages as in
-    :func:`_rk4_steps_per_period` but with the 6th-order rule: the phase error per period falls
-    as spp^-6, so n_p / spp^6 is held at RK4_REF_PERIODS / spp^6 and
+    :func:`_rk4_steps_per_period` with the 6th-order rule (:func:`_long_passage_spp`):
     spp_eff = spp6 * max(1, n_p / RK4_REF_PERIODS)^(1/6).
     """
     spp6 = max(8, int(math.ceil(spp * RK6_STEP_FRACTION - 1e-9)))
-    n_p = t_pass * omega_top / (2.0 * math.pi)
-    if n_p <= RK4_REF_PERIODS:
-        return spp6
-    return int(math.ceil(spp6 * (n_p / RK4_REF_PERIODS) ** (1.0 / 6.0)))
+    return _long_passage_spp(spp6, omega_top, t_pass, 6)
 
 
 def _setup(

@@ -119,7 +119,11 @@ def test_lock_step_kernel_tableau_is_sixth_order(k):
 
     f, y0, t1, exact = _PROBLEMS[k]
     a, b, c = _kernel._RK6_A.tolist(), _kernel._RK6_B.tolist(), _kernel._RK6_C.tolist()
-    # run_mass_batch writes out the stage sums with exactly these coefficients left out (zero)
+    # run_mass_batch evaluates stage j at _RK6_POS[_RK6_SET[j]] of the step (set 0: the node for
+    # stage 0, the end of the step for stage 6), which must be the tableau's node c_j
+    pos = [_kernel._RK6_POS[_kernel._RK6_SET[j]] for j in range(1, 7)]
+    assert pos == c[1:] and c[0] == 0.0
+    # ... and writes out the stage sums with exactly these coefficients left out (zero)
     zeros = {(j, e) for j in range(7) for e in range(j) if a[j][e] == 0.0}
     assert zeros == {(2, 0), (5, 0), (6, 4)} and [e for e in range(7) if b[e] == 0.0] == [1]
     assert np.allclose(np.sum(_kernel._RK6_A, axis=1), c)
