@@ -14,7 +14,7 @@ import sys
 import traceback
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 from calc._version import __version__
 from calc.fileio import (
@@ -209,7 +209,7 @@ def _progress_printer(mode: str):  # type: ignore[no-untyped-def]
 
 
 def _phi_dyn_text(res: Any, daf: float) -> str:
-    """", phi'dyn = ..." of the paper's train: W_stat is one axle's, y_stat the train's static
+    """ ", phi'dyn = ..." of the paper's train: W_stat is one axle's, y_stat the train's static
     maximum (k_best_by_count, in W_stat), so phi'dyn = DAF / (y_stat / W_stat) - 1."""
     y_stat = max(res.k_best_by_count.values(), default=0.0)
     return f", phi'dyn = {daf / y_stat - 1.0:.3f}" if y_stat > 0 else ""
@@ -449,8 +449,9 @@ def rows_csv(res: Any) -> str:
     for row in res.rows():
         w.writerow(
             [
-                "" if isinstance(v, float) and not math.isfinite(v) else
-                (repr(v) if isinstance(v, float) else v)
+                ""
+                if isinstance(v, float) and not math.isfinite(v)
+                else (repr(v) if isinstance(v, float) else v)
                 for v in (row[c] for c in ROW_COLUMNS)
             ]
         )
@@ -615,5 +616,42 @@ def main(argv: Sequence[str] | None = None) -> int:
         )
 
 
+def run() -> NoReturn:
+    """The console entry point: :func:`main`, then exit with its status without the
+    interpreter's teardown.
+
+    Tearing down a process that has loaded the numba kernels, matplotlib and WeasyPrint
+    (module and object finalisation, LLVM's shutdown) takes about 0.5 s on a 2-core machine, and
+    the work it would do is none of ours: every file is already written and closed
+    (:func:`calc.fileio.atomic_write`), the note worker already reaped. So the standard streams
+    are flushed and the process ends with ``os._exit``. When a thread other than daemons still
+    runs, or a child process, the normal exit (which waits for them) is used instead.
+    """
+    code = main()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # a closed or broken pipe: nothing more can be said
+            pass
+    if not _others_running():
+        if "logging" in sys.modules:
+            import logging
+
+            logging.shutdown()
+        os._exit(code)
+    raise SystemExit(code)
+
+
+def _others_running() -> bool:
+    """True while a non-daemon thread besides this one, or a child process, is alive."""
+    import threading
+
+    me = threading.current_thread()
+    if any(t is not me and t.is_alive() and not t.daemon for t in threading.enumerate()):
+        return True
+    mp = sys.modules.get("multiprocessing")
+    return bool(mp is not None and mp.active_children())
+
+
 if __name__ == "__main__":
-    raise SystemExit(main())
+    run()

@@ -59,6 +59,40 @@ def test_worker_note_is_the_note_rendered_here(repo, result, fixed_date):
     assert not w._process.is_alive()
 
 
+@pytest.fixture(scope="module")
+def confirmed():
+    return check_bridge(ROOT / "examples" / "default.yaml")
+
+
+@pytest.mark.parametrize("worker_ready", [False, True])
+def test_sweep_figures_drawn_by_whoever_is_free(
+    repo, confirmed, fixed_date, monkeypatch, worker_ready
+):
+    """A worker still preparing gets the sweep figures drawn here with the result; a worker
+    already waiting draws them itself. The note is the note rendered here either way."""
+    import time
+
+    from calc.report import worker as worker_mod
+
+    drawn_here = []
+    real = worker_mod._sweep_figures
+
+    def counting(res):
+        drawn_here.append(1)
+        return real(res)
+
+    monkeypatch.setattr(worker_mod, "_sweep_figures", counting)
+    w = _start(repo / "examples" / "default.yaml")
+    if worker_ready:
+        deadline = time.monotonic() + 120
+        while not w._conn.poll() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert w._conn.poll()
+    pdf, html = w.render(confirmed, pdf=False, html=True)
+    assert html == render_note(confirmed, pdf=False, html=True)[1]
+    assert drawn_here == ([] if worker_ready else [1])
+
+
 def test_a_dead_worker_is_replaced_by_rendering_here(repo, result, fixed_date):
     w = _start(repo / "examples" / "default.yaml")
     os.kill(w._process.pid, signal.SIGKILL)

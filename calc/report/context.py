@@ -26,7 +26,7 @@ from calc.report.inputs_table import unit_text as _unit_text
 from calc.report.maths import FormulaFont, Typeset, svg_data_uri, typeset
 from calc.report.maths import formula_font as _formula_font
 
-__all__ = ["build_context", "formula_font"]
+__all__ = ["SweepFigures", "build_context", "formula_font", "sweep_figures"]
 
 AXLE_TABLE_MAX = 30
 """Trains with more axles get a summary instead of the table of every axle."""
@@ -129,8 +129,14 @@ def _inputs(res: CheckResult) -> list[InputRow]:
         rows += input_rows(t, sec, form=t.form, resolved=resolved, form_fields=True)
         if tr is not None and not t.is_uniform:
             rows.append(
-                {"quantity": "Number of axles", "sym": "n", "sub": "", "value": str(tr.n_axles),
-                 "unit": "\u2013", "field": "(from the train)"}
+                {
+                    "quantity": "Number of axles",
+                    "sym": "n",
+                    "sub": "",
+                    "value": str(tr.n_axles),
+                    "unit": "\u2013",
+                    "field": "(from the train)",
+                }
             )
         rows += input_rows(t, sec, form=t.form, form_fields=False)
     return rows
@@ -149,8 +155,12 @@ def _train(res: CheckResult) -> dict[str, Any] | None:
     axles = None
     if tr.n_axles <= AXLE_TABLE_MAX:
         axles = [
-            {"i": str(i + 1), "x": fm.fmt_fixed(xi, 3), "load": fm.fmt_sig(pi / 1e3, 4),
-             "mass": fm.fmt_sig(pi / G / 1e3, 4)}
+            {
+                "i": str(i + 1),
+                "x": fm.fmt_fixed(xi, 3),
+                "load": fm.fmt_sig(pi / 1e3, 4),
+                "mass": fm.fmt_sig(pi / G / 1e3, 4),
+            }
             for i, (xi, pi) in enumerate(zip(x, p, strict=True))
         ]
     return {
@@ -242,22 +252,53 @@ def _harmonics(res: CheckResult) -> list[dict[str, Any]]:
     return out
 
 
-def _confirmation(res: CheckResult) -> dict[str, Any] | None:
+@dataclass(frozen=True)
+class SweepFigures:
+    """The note's figures drawn from the sweep results, as SVG text (None: that part of the
+    result is absent): the DAF spectrum and the deflection histories of the confirmation, and
+    the range sweep.
+
+    They are apart from the rest of the context so that another process can draw them: the CLI
+    draws them in its own process, idle once the sweep has ended, while its note worker is still
+    typesetting the formulas, and sends them with the result (:class:`calc.report.worker.NoteWorker`).
+    """
+
+    spectrum: str | None
+    histories: str | None
+    range_sweep: str | None
+
+
+def sweep_figures(res: CheckResult) -> SweepFigures:
+    """The :class:`SweepFigures` of ``res`` (the drawing :func:`build_context` does without one)."""
+    spectrum = hist = rs_svg = None
     c = res.confirmation
-    if c is None:
+    if c is not None:
+        osc_curve = c.oscillator.daf_spectrum if c.oscillator is not None else None
+        spectrum = plots.daf_spectrum_svg(
+            c.spectrum.speeds,
+            c.spectrum.daf_force,
+            c.spectrum.daf_mass,
+            {"v_p": res.v_p, "v_res": res.v_res, "v_true": c.v_true},
+            daf_oscillator=osc_curve,
+        )
+        period_1 = 2.0 * math.pi / res.omega_1
+        hist = plots.histories_svg(
+            [(h.label, h.speed, h.t, h.w_n) for h in c.histories], period_1=period_1
+        )
+    rs = res.range_sweep
+    if rs is not None:
+        peaks = [p.speed for p in rs.peaks]
+        rs_svg = plots.range_sweep_svg(
+            rs.speeds, rs.daf, rs.acc_max, rs.acc_limit, res.speed_range, peaks
+        )
+    return SweepFigures(spectrum=spectrum, histories=hist, range_sweep=rs_svg)
+
+
+def _confirmation(res: CheckResult, figs: SweepFigures) -> dict[str, Any] | None:
+    c = res.confirmation
+    if c is None or figs.spectrum is None or figs.histories is None:
         return None
-    osc_curve = c.oscillator.daf_spectrum if c.oscillator is not None else None
-    spectrum = plots.daf_spectrum_svg(
-        c.spectrum.speeds,
-        c.spectrum.daf_force,
-        c.spectrum.daf_mass,
-        {"v_p": res.v_p, "v_res": res.v_res, "v_true": c.v_true},
-        daf_oscillator=osc_curve,
-    )
-    period_1 = 2.0 * math.pi / res.omega_1
-    hist = plots.histories_svg(
-        [(h.label, h.speed, h.t, h.w_n) for h in c.histories], period_1=period_1
-    )
+    spectrum, hist = figs.spectrum, figs.histories
 
     def err(a: float) -> str:
         return fm.fmt_pct(100.0 * (a - c.alpha_true) / c.alpha_true)
@@ -265,7 +306,8 @@ def _confirmation(res: CheckResult) -> dict[str, Any] | None:
     general = res.train is not None and not res.train.uniform
     alpha_rows = [
         {
-            "method": "α_k, mass on the span (Eq. (25) generalised)" if general
+            "method": "α_k, mass on the span (Eq. (25) generalised)"
+            if general
             else "Eq. (25)/(26), k masses",
             "alpha": fm.fmt_alpha(res.alpha),
             "v": fm.fmt_ms(res.v_res),
@@ -394,14 +436,11 @@ def _checks(res: CheckResult) -> list[dict[str, Any]]:
     return out
 
 
-def _range_sweep(res: CheckResult) -> dict[str, Any] | None:
+def _range_sweep(res: CheckResult, figs: SweepFigures) -> dict[str, Any] | None:
     rs = res.range_sweep
-    if rs is None:
+    if rs is None or figs.range_sweep is None:
         return None
-    peaks = [p.speed for p in rs.peaks]
-    svg = plots.range_sweep_svg(
-        rs.speeds, rs.daf, rs.acc_max, rs.acc_limit, res.speed_range, peaks
-    )
+    svg = figs.range_sweep
     return {
         "svg": svg_data_uri(svg),
         "n_speeds": str(len(rs.speeds)),
@@ -472,17 +511,18 @@ def _assumptions(res: CheckResult) -> list[str]:
     """The model's assumptions as sentences, each true of this input (never contradicting it)."""
     t, an = res.input.train, res.input.analysis
     sprung = res.suspension_omega is not None or t.suspension_stiffness is not None
-    ks = (
-        fm.fmt_input(t.suspension_stiffness) if t.suspension_stiffness is not None else "per axle"
-    )
+    ks = fm.fmt_input(t.suspension_stiffness) if t.suspension_stiffness is not None else "per axle"
     if not sprung:
         load = "moving masses without suspension (not oscillators)"
     else:
         load = (
             "Eq. (26) and the design checks treat the axles as moving masses; the sprung axles"
             f" (K_s = {ks} N/m) "
-            + ("are compared as moving oscillators in section 5" if an.confirm
-               else "are not run as oscillators (analysis.confirm is false)")
+            + (
+                "are compared as moving oscillators in section 5"
+                if an.confirm
+                else "are not run as oscillators (analysis.confirm is false)"
+            )
         )
     n = an.n_modes
     return [
@@ -518,8 +558,13 @@ def _train_assumption(res: CheckResult) -> str:
     )
 
 
-def build_context(res: CheckResult) -> dict[str, Any]:
-    """Everything the note template needs, from a ``CheckResult``."""
+def build_context(res: CheckResult, figures: SweepFigures | None = None) -> dict[str, Any]:
+    """Everything the note template needs, from a ``CheckResult``.
+
+    figures: the :func:`sweep_figures` of ``res`` when already drawn (elsewhere); drawn here
+    when None.
+    """
+    figs = sweep_figures(res) if figures is None else figures
     b, t = res.input.bridge, res.input.train
     steps = [_step(ws) for ws in res.working]
     if t.spacing is not None:
@@ -530,7 +575,7 @@ def build_context(res: CheckResult) -> dict[str, Any]:
         lm = res.wavelength_1 or b.span
     k_fig = svg_data_uri(plots.train_position_svg(b.span, list(res.k_positions), lm))
     steps = [Step(**{**s.__dict__, "figure": k_fig}) if s.symbol == "k" else s for s in steps]
-    conf = _confirmation(res)
+    conf = _confirmation(res, figs)
     primary = next((h for h in res.harmonics if h.j == 1), None)
     summary = [
         {
@@ -575,9 +620,7 @@ def build_context(res: CheckResult) -> dict[str, Any]:
             "passed": res.passed,
             "n_checks": len(res.checks),
             "n_verifications": sum(1 for c in res.checks if not c.informative),
-            "failed": [
-                c.name for c in res.checks if not c.passed and not c.informative
-            ],
+            "failed": [c.name for c in res.checks if not c.passed and not c.informative],
             "n_warnings": len(res.warnings),
         },
         "key": {
@@ -620,7 +663,7 @@ def build_context(res: CheckResult) -> dict[str, Any]:
         "warnings": [{"code": w.code, "message": w.message} for w in res.warnings],
         "confirmation": conf,
         "checks": _checks(res),
-        "range_sweep": _range_sweep(res),
+        "range_sweep": _range_sweep(res, figs),
         "dynamic": dynamic_context(res),
         "damping": _damping(res),
         "speed_range": None

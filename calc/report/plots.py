@@ -158,8 +158,11 @@ def lean_svg(svg: str) -> str:
             return svg
         sheet.update(_declarations(m.group(1)))
     refs = set(_URL_REF.findall(svg)) | set(_HREF_REF.findall(svg))
-    out = [_XML_DECL, '<svg xmlns="http://www.w3.org/2000/svg"',
-           ' xmlns:xlink="http://www.w3.org/1999/xlink"']
+    out = [
+        _XML_DECL,
+        '<svg xmlns="http://www.w3.org/2000/svg"',
+        ' xmlns:xlink="http://www.w3.org/1999/xlink"',
+    ]
     out += [f" {_attr_name(k)}={_quote(v)}" for k, v in root.attrib.items()]
     out.append(">\n")
     for child in root:
@@ -298,7 +301,7 @@ def _train_position_svg(span: float, positions: tuple[float, ...], spacing: floa
         ax.text(
             0.5 * (lo + hi),
             0.6,
-            f"$l_m$ = {spacing:.2f} m",
+            f"l\u2098 = {spacing:.2f} m",
             ha="center",
             va="bottom",
             fontsize=6.5,
@@ -312,7 +315,7 @@ def _train_position_svg(span: float, positions: tuple[float, ...], spacing: floa
     ax.text(
         0.5 * span,
         -0.68,
-        f"$l$ = {span:.2f} m",
+        f"l = {span:.2f} m",
         ha="center",
         va="top",
         fontsize=6.5,
@@ -358,9 +361,9 @@ def daf_spectrum_svg(
     ``v_true`` (values [m/s]; a missing key is not drawn). The top axis gives km/h.
     """
     labels = {
-        "v_p": r"$v_p$ (Eq. 23)",
-        "v_res": r"$v_{res}$ (Eq. 26)",
-        "v_true": r"$v_{true}$ (sweep)",
+        "v_p": "v\u209a (Eq. 23)",
+        "v_res": "v\u1d63\u2091\u209b (Eq. 26)",
+        "v_true": "v\u209c\u1d63\u1d64\u2091 (sweep)",
     }
     fig = _figure(2.9, _MARGINS_TOP_AXIS)
     ax = fig.add_subplot()
@@ -386,7 +389,7 @@ def daf_spectrum_svg(
                 label=f"{labels[key]} = {markers[key]:.2f} m/s",
             )
     ax.set_xlabel("speed v [m/s]")
-    ax.set_ylabel("DAF = max $W_N$ [-]")
+    ax.set_ylabel("DAF = max W(l/2, t)/W\u209b\u209c\u2090\u209c [-]")
     ax.set_xlim(min(speeds), max(speeds))
     ax.grid(True)
     ax.legend(loc="upper left", frameon=False)
@@ -418,8 +421,8 @@ def histories_svg(
             lw=0.9,
             label=f"{label}: v = {speed:.2f} m/s ({speed * 3.6:.1f} km/h)",
         )
-    ax.set_xlabel("$t/T_1$ [-]" if period_1 else "t [s]")
-    ax.set_ylabel("$W_N = W(l/2,t)/W_{stat}$ [-]")
+    ax.set_xlabel("t/T\u2081 [-]" if period_1 else "t [s]")
+    ax.set_ylabel("W(l/2, t)/W\u209b\u209c\u2090\u209c [-]")
     ax.grid(True)
     ax.legend(loc="upper left", frameon=False)
     return _to_svg(fig)

@@ -222,21 +222,27 @@ def _frozen_heap():
         gc.unfreeze()
 
 
-def render_note_html(result: Any, *, pdf: bool, html: bool) -> tuple[str | None, str | None]:
+def render_note_html(
+    result: Any, *, pdf: bool, html: bool, figures: Any = None
+) -> tuple[str | None, str | None]:
     """(the HTML the PDF is made from or None, the standalone HTML or None) of ``result``; the
-    context (formulas, figures) is built once for both."""
+    context (formulas, figures) is built once for both. figures: its
+    :class:`calc.report.context.SweepFigures` if already drawn."""
     from calc.report.context import build_context
 
     with _frozen_heap():
-        ctx = build_context(result)
+        ctx = build_context(result, figures)
         for_pdf = _render_context(ctx, for_pdf=True) if pdf else None
         standalone = _render_context(ctx, for_pdf=False) if html else None
     return for_pdf, standalone
 
 
-def render_note(result: Any, *, pdf: bool, html: bool) -> tuple[bytes | None, str | None]:
-    """The note of ``result`` as (PDF bytes or None, standalone HTML or None), in memory."""
-    for_pdf, standalone = render_note_html(result, pdf=pdf, html=html)
+def render_note(
+    result: Any, *, pdf: bool, html: bool, figures: Any = None
+) -> tuple[bytes | None, str | None]:
+    """The note of ``result`` as (PDF bytes or None, standalone HTML or None), in memory.
+    figures: its :class:`calc.report.context.SweepFigures` if already drawn (else drawn here)."""
+    for_pdf, standalone = render_note_html(result, pdf=pdf, html=html, figures=figures)
     return (render_pdf(for_pdf) if for_pdf is not None else None), standalone
 
 

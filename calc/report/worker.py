@@ -8,6 +8,12 @@ draws the closed-form figures (the same stages as the prewarm) on the other core
 for the result, renders the note (:func:`calc.report.render.render_note`) and sends back the
 PDF bytes and/or the HTML text. The files are written by the calling process, as before.
 
+The calling process is idle once its sweep has ended. If the worker has not said it is ready
+by then, the caller draws the note's sweep figures itself
+(:func:`calc.report.context.sweep_figures`: importing matplotlib and drawing the DAF spectrum,
+the histories and the range sweep) and sends them with the result, so the worker only lays
+them out; if the worker is already waiting, it is sent the result at once and draws them.
+
 The result crosses the pipe pickled (~60 kB for the default example); the note is the same
 as one rendered in this process (``tests/test_report_worker.py``). Any failure of the worker
 other than a :class:`NoteError` (it died, could not start, raised something else) makes
@@ -64,8 +70,9 @@ class NoteWorker:
         # The worker is born with the default SIGTERM action and ignores SIGINT: stopping it
         # (close, or multiprocessing's exit handler) ends it silently, and Ctrl-C is handled
         # here; this process's own handlers are back as soon as the fork returns.
-        saved = signal.signal(signal.SIGTERM, signal.SIG_DFL), signal.signal(
-            signal.SIGINT, signal.SIG_IGN
+        saved = (
+            signal.signal(signal.SIGTERM, signal.SIG_DFL),
+            signal.signal(signal.SIGINT, signal.SIG_IGN),
         )
         try:
             proc.start()
@@ -85,9 +92,14 @@ class NoteWorker:
         if self._used:
             return render_note(result, pdf=pdf, html=html)
         self._used = True
+        figures = None
         try:
-            self._conn.send((result, pdf, html))
+            if not self._conn.poll():  # still preparing: draw the sweep's figures meanwhile
+                figures = _sweep_figures(result)
+            self._conn.send((result, pdf, html, figures))
             reply = self._conn.recv()
+            if reply == _READY:
+                reply = self._conn.recv()
         except (OSError, EOFError, ValueError):
             reply = None
         finally:
@@ -96,7 +108,7 @@ class NoteWorker:
             return reply[1], reply[2]
         if isinstance(reply, tuple) and reply and reply[0] == "note-error":
             raise NoteError(reply[1])
-        return render_note(result, pdf=pdf, html=html)
+        return render_note(result, pdf=pdf, html=html, figures=figures)
 
     def close(self) -> None:
         """Stop the worker: one that got no job is terminated (its preparation is of no use);
@@ -113,21 +125,41 @@ class NoteWorker:
             self._process.join()
 
 
+_READY = ("ready",)
+"""What the worker sends when its preparation is done (before it waits for the result)."""
+
+
+def _sweep_figures(result: Any) -> Any:
+    """The note's sweep figures of ``result`` drawn in this process (None if that fails: the
+    worker then draws them, and reports any error as the note's own)."""
+    try:
+        from calc.report.context import sweep_figures
+
+        return sweep_figures(result)
+    except Exception:  # noqa: BLE001 - an optimisation only
+        return None
+
+
 def _serve(conn: Any, source: Any) -> None:
-    """The worker: prepare the note of ``source``, then render the result it is sent."""
+    """The worker: prepare the note of ``source``, say so, then render the result it is sent
+    (with the sweep figures the caller drew, if it sends them)."""
     try:
         from calc.report.prewarm import Prewarm
 
         Prewarm(source).run_all()
         try:
+            conn.send(_READY)
             job = conn.recv()
         except (EOFError, OSError):
             return
-        result, pdf, html = job
+        result, pdf, html, figures = job
         from calc.report.render import render_note
 
         try:
-            reply: tuple[Any, ...] = ("ok", *render_note(result, pdf=pdf, html=html))
+            reply: tuple[Any, ...] = (
+                "ok",
+                *render_note(result, pdf=pdf, html=html, figures=figures),
+            )
         except NoteError as exc:
             reply = ("note-error", str(exc))
         except Exception as exc:  # noqa: BLE001 - the caller renders again and reports it
