@@ -8,13 +8,14 @@ import os
 import subprocess
 import sys
 import threading
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
 
 from calc import check_bridge
 from calc.report import render as render_mod
-from calc.report.context import SweepFigures, build_context, sweep_figures
+from calc.report.context import NoteFigures, build_context, sweep_figures, train_figures
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -27,23 +28,28 @@ def confirmed():
 def test_handed_over_sweep_figures_give_the_same_note(confirmed, monkeypatch):
     monkeypatch.setenv("SOURCE_DATE_EPOCH", "1700000000")
     figs = sweep_figures(confirmed)
-    assert isinstance(figs, SweepFigures)
+    assert isinstance(figs, NoteFigures)
     assert figs.spectrum and figs.histories and figs.range_sweep
+    train = train_figures(confirmed)
+    assert train.axle_diagram and train.train_spectrum
     here = render_mod.render_note_html(confirmed, pdf=True, html=True)
-    handed = render_mod.render_note_html(confirmed, pdf=True, html=True, figures=figs)
-    assert handed == here
+    for given in (figs, train, replace(figs, axle_diagram=train.axle_diagram)):
+        handed = render_mod.render_note_html(confirmed, pdf=True, html=True, figures=given)
+        assert handed == here
 
 
 def test_handed_over_figures_are_the_ones_laid_out(confirmed):
     """build_context uses the figures it is given (it does not draw them again)."""
     marker = '<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10"></svg>'
-    ctx = build_context(confirmed, SweepFigures(marker, marker, marker))
+    ctx = build_context(confirmed, NoteFigures(marker, marker, marker, marker, marker))
     from calc.report.maths import svg_data_uri
 
     uri = svg_data_uri(marker)
     assert ctx["confirmation"]["spectrum_svg"] == uri
     assert ctx["confirmation"]["histories_svg"] == uri
     assert ctx["range_sweep"]["svg"] == uri
+    assert ctx["train"]["diagram_svg"] == uri
+    assert ctx["wavelengths"]["svg"] == uri
 
 
 def test_no_figure_label_uses_mathtext(confirmed, monkeypatch):

@@ -75,13 +75,13 @@ def test_sweep_figures_drawn_by_whoever_is_free(
     from calc.report import worker as worker_mod
 
     drawn_here = []
-    real = worker_mod._sweep_figures
+    real = worker_mod._figures_here
 
-    def counting(res):
+    def counting(res, conn):
         drawn_here.append(1)
-        return real(res)
+        return real(res, conn)
 
-    monkeypatch.setattr(worker_mod, "_sweep_figures", counting)
+    monkeypatch.setattr(worker_mod, "_figures_here", counting)
     w = _start(repo / "examples" / "default.yaml")
     if worker_ready:
         deadline = time.monotonic() + 120

@@ -11,7 +11,7 @@ from __future__ import annotations
 import datetime as _dt
 import math
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 from calc.equations import G
@@ -26,7 +26,7 @@ from calc.report.inputs_table import unit_text as _unit_text
 from calc.report.maths import FormulaFont, Typeset, svg_data_uri, typeset
 from calc.report.maths import formula_font as _formula_font
 
-__all__ = ["SweepFigures", "build_context", "formula_font", "sweep_figures"]
+__all__ = ["NoteFigures", "build_context", "formula_font", "sweep_figures", "train_figures"]
 
 AXLE_TABLE_MAX = 30
 """Trains with more axles get a summary instead of the table of every axle."""
@@ -142,14 +142,21 @@ def _inputs(res: CheckResult) -> list[InputRow]:
     return rows
 
 
-def _train(res: CheckResult) -> dict[str, Any] | None:
-    """The train section: what it is, where it comes from, its axle diagram and axle table (or a
-    summary of a long train)."""
+def _axle_diagram_svg(res: CheckResult) -> str | None:
     tr = res.train
     if tr is None:
         return None
     from calc.report import figures_train
 
+    return figures_train.axle_diagram_svg(tr.positions, tr.loads, tr.name)
+
+
+def _train(res: CheckResult, figs: NoteFigures) -> dict[str, Any] | None:
+    """The train section: what it is, where it comes from, its axle diagram and axle table (or a
+    summary of a long train)."""
+    tr = res.train
+    if tr is None or figs.axle_diagram is None:
+        return None
     x, p = tr.positions, tr.loads
     gaps = [b - a for a, b in zip(x[:-1], x[1:], strict=True)]
     axles = None
@@ -177,14 +184,14 @@ def _train(res: CheckResult) -> dict[str, Any] | None:
         "max_gap": fm.fmt_fixed(max(gaps), 3) if gaps else "–",
         "file_sha256": tr.file_sha256,
         "hslm_b": tr.form == "hslm_b",
-        "diagram_svg": svg_data_uri(figures_train.axle_diagram_svg(x, p, tr.name)),
+        "diagram_svg": svg_data_uri(figs.axle_diagram),
         "axles": axles,
         "axle_table_max": str(AXLE_TABLE_MAX),
     }
 
 
-def _wavelengths(res: CheckResult) -> dict[str, Any] | None:
-    """The resonance wavelengths of the train on this span, and the spectrum figure."""
+def _train_spectrum_svg(res: CheckResult) -> str | None:
+    """The train-spectrum figure of the wavelength section (None without that section)."""
     if not res.wavelengths or res.train is None or res.wavelength_1 is None:
         return None
     import numpy as np
@@ -193,6 +200,24 @@ def _wavelengths(res: CheckResult) -> dict[str, Any] | None:
     from calc.report import figures_train
 
     tr = res.train
+    lam_lo = 0.8 * min(w.wavelength for w in res.wavelengths)
+    lam_hi = 1.25 * max(w.wavelength for w in res.wavelengths)
+    lam = np.linspace(lam_lo, lam_hi, SPECTRUM_SAMPLES)
+    rel = np.asarray(sig.S_train(tr.positions, tr.loads, lam)) / tr.total_load
+    der = np.asarray(sig.A_DER(res.input.bridge.span / lam))
+    marks = [
+        (w.wavelength, f"{w.wavelength:.2f} m" + (" (λ₁)" if w.harmonic == 1 else ""))
+        for w in res.wavelengths
+    ]
+    return figures_train.train_spectrum_svg(lam.tolist(), rel.tolist(), der.tolist(), marks)
+
+
+def _wavelengths(res: CheckResult, figs: NoteFigures) -> dict[str, Any] | None:
+    """The resonance wavelengths of the train on this span, and the spectrum figure."""
+    if not res.wavelengths or res.train is None or res.wavelength_1 is None:
+        return None
+    if figs.train_spectrum is None:
+        return None
     rows = [
         {
             "wavelength": fm.fmt_fixed(w.wavelength, 3),
@@ -213,16 +238,7 @@ def _wavelengths(res: CheckResult) -> dict[str, Any] | None:
         }
         for w in res.wavelengths
     ]
-    lam_lo = 0.8 * min(w.wavelength for w in res.wavelengths)
-    lam_hi = 1.25 * max(w.wavelength for w in res.wavelengths)
-    lam = np.linspace(lam_lo, lam_hi, SPECTRUM_SAMPLES)
-    rel = np.asarray(sig.S_train(tr.positions, tr.loads, lam)) / tr.total_load
-    der = np.asarray(sig.A_DER(res.input.bridge.span / lam))
-    marks = [
-        (w.wavelength, f"{w.wavelength:.2f} m" + (" (λ₁)" if w.harmonic == 1 else ""))
-        for w in res.wavelengths
-    ]
-    svg = figures_train.train_spectrum_svg(lam.tolist(), rel.tolist(), der.tolist(), marks)
+    svg = figs.train_spectrum
     return {
         "rows": rows,
         "lambda_1": fm.fmt_fixed(res.wavelength_1, 3),
@@ -253,23 +269,27 @@ def _harmonics(res: CheckResult) -> list[dict[str, Any]]:
 
 
 @dataclass(frozen=True)
-class SweepFigures:
-    """The note's figures drawn from the sweep results, as SVG text (None: that part of the
-    result is absent): the DAF spectrum and the deflection histories of the confirmation, and
-    the range sweep.
+class NoteFigures:
+    """Figures of the note drawn apart from the rest of its context, as SVG text; a field left
+    None is drawn by :func:`build_context` (and is None there too when the result lacks that
+    part): the DAF spectrum and the deflection histories of the confirmation, the range sweep,
+    the train's axle diagram and its spectrum.
 
-    They are apart from the rest of the context so that another process can draw them: the CLI
-    draws them in its own process, idle once the sweep has ended, while its note worker is still
-    typesetting the formulas, and sends them with the result (:class:`calc.report.worker.NoteWorker`).
+    They are apart so that another process can draw them: the CLI draws them in its own
+    process, idle once the sweep has ended, while its note worker is still typesetting the
+    formulas, and sends them with the result (:class:`calc.report.worker.NoteWorker`). Every
+    figure is a pure function of the result, so the note is the same whoever draws it.
     """
 
-    spectrum: str | None
-    histories: str | None
-    range_sweep: str | None
+    spectrum: str | None = None
+    histories: str | None = None
+    range_sweep: str | None = None
+    axle_diagram: str | None = None
+    train_spectrum: str | None = None
 
 
-def sweep_figures(res: CheckResult) -> SweepFigures:
-    """The :class:`SweepFigures` of ``res`` (the drawing :func:`build_context` does without one)."""
+def sweep_figures(res: CheckResult) -> NoteFigures:
+    """The figures of ``res`` that depend on the sweep: spectrum, histories, range sweep."""
     spectrum = hist = rs_svg = None
     c = res.confirmation
     if c is not None:
@@ -291,10 +311,35 @@ def sweep_figures(res: CheckResult) -> SweepFigures:
         rs_svg = plots.range_sweep_svg(
             rs.speeds, rs.daf, rs.acc_max, rs.acc_limit, res.speed_range, peaks
         )
-    return SweepFigures(spectrum=spectrum, histories=hist, range_sweep=rs_svg)
+    return NoteFigures(spectrum=spectrum, histories=hist, range_sweep=rs_svg)
 
 
-def _confirmation(res: CheckResult, figs: SweepFigures) -> dict[str, Any] | None:
+def train_figures(res: CheckResult) -> NoteFigures:
+    """The figures of the train of ``res`` (closed form only): axle diagram, train spectrum."""
+    return NoteFigures(axle_diagram=_axle_diagram_svg(res), train_spectrum=_train_spectrum_svg(res))
+
+
+def _complete(res: CheckResult, figs: NoteFigures | None) -> NoteFigures:
+    """``figs`` with every None field drawn here."""
+    figs = figs or NoteFigures()
+    fill: dict[str, str | None] = {}
+    if figs.spectrum is None or figs.histories is None or figs.range_sweep is None:
+        drawn = sweep_figures(res)
+        fill.update(
+            {
+                k: getattr(drawn, k)
+                for k in ("spectrum", "histories", "range_sweep")
+                if getattr(figs, k) is None
+            }
+        )
+    if figs.axle_diagram is None:
+        fill["axle_diagram"] = _axle_diagram_svg(res)
+    if figs.train_spectrum is None:
+        fill["train_spectrum"] = _train_spectrum_svg(res)
+    return replace(figs, **fill) if fill else figs
+
+
+def _confirmation(res: CheckResult, figs: NoteFigures) -> dict[str, Any] | None:
     c = res.confirmation
     if c is None or figs.spectrum is None or figs.histories is None:
         return None
@@ -436,7 +481,7 @@ def _checks(res: CheckResult) -> list[dict[str, Any]]:
     return out
 
 
-def _range_sweep(res: CheckResult, figs: SweepFigures) -> dict[str, Any] | None:
+def _range_sweep(res: CheckResult, figs: NoteFigures) -> dict[str, Any] | None:
     rs = res.range_sweep
     if rs is None or figs.range_sweep is None:
         return None
@@ -558,13 +603,13 @@ def _train_assumption(res: CheckResult) -> str:
     )
 
 
-def build_context(res: CheckResult, figures: SweepFigures | None = None) -> dict[str, Any]:
+def build_context(res: CheckResult, figures: NoteFigures | None = None) -> dict[str, Any]:
     """Everything the note template needs, from a ``CheckResult``.
 
-    figures: the :func:`sweep_figures` of ``res`` when already drawn (elsewhere); drawn here
-    when None.
+    figures: figures of ``res`` already drawn elsewhere (:class:`NoteFigures`); the others are
+    drawn here.
     """
-    figs = sweep_figures(res) if figures is None else figures
+    figs = _complete(res, figures)
     b, t = res.input.bridge, res.input.train
     steps = [_step(ws) for ws in res.working]
     if t.spacing is not None:
@@ -675,7 +720,7 @@ def build_context(res: CheckResult, figures: SweepFigures | None = None) -> dict
             "v_max_kmh": fm.fmt_kmh(res.speed_range[1]),
         },
         "validation": _validation(),
-        "train": _train(res),
-        "wavelengths": _wavelengths(res),
+        "train": _train(res, figs),
+        "wavelengths": _wavelengths(res, figs),
         "general": res.train is not None and not res.train.uniform,
     }

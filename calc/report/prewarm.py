@@ -28,6 +28,7 @@ Use::
 from __future__ import annotations
 
 import threading
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -64,15 +65,16 @@ class Prewarm:
             self._stop.set()
         self._thread.join()
 
-    def run_all(self) -> None:
-        """Run every stage in the calling thread (no thread; the note worker's process)."""
-        self._run()
+    def run_all(self, until: Callable[[], bool] | None = None) -> None:
+        """Run the stages in the calling thread (no thread; the note worker's process), before
+        each one asking ``until()`` (if given) and stopping when it is true."""
+        self._run(until)
 
-    def _run(self) -> None:
+    def _run(self, until: Callable[[], bool] | None = None) -> None:
         try:
             stages = (self._imports, self._closed_form, self._train_figures)
             for name, stage in zip(self.STAGES, stages, strict=True):
-                if self._stop.is_set():
+                if self._stop.is_set() or (until is not None and until()):
                     return
                 if stage() is not False:
                     self.done.append(name)
@@ -112,6 +114,5 @@ class Prewarm:
         res = getattr(self, "_closed", None)
         if res is None:
             return False
-        context._train(res)
-        context._wavelengths(res)
+        context.train_figures(res)
         return True

@@ -227,7 +227,7 @@ def render_note_html(
 ) -> tuple[str | None, str | None]:
     """(the HTML the PDF is made from or None, the standalone HTML or None) of ``result``; the
     context (formulas, figures) is built once for both. figures: its
-    :class:`calc.report.context.SweepFigures` if already drawn."""
+    :class:`calc.report.context.NoteFigures` if already drawn."""
     from calc.report.context import build_context
 
     with _frozen_heap():
@@ -241,7 +241,7 @@ def render_note(
     result: Any, *, pdf: bool, html: bool, figures: Any = None
 ) -> tuple[bytes | None, str | None]:
     """The note of ``result`` as (PDF bytes or None, standalone HTML or None), in memory.
-    figures: its :class:`calc.report.context.SweepFigures` if already drawn (else drawn here)."""
+    figures: its :class:`calc.report.context.NoteFigures` if already drawn (else drawn here)."""
     for_pdf, standalone = render_note_html(result, pdf=pdf, html=html, figures=figures)
     return (render_pdf(for_pdf) if for_pdf is not None else None), standalone
 

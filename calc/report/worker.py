@@ -9,10 +9,12 @@ for the result, renders the note (:func:`calc.report.render.render_note`) and se
 PDF bytes and/or the HTML text. The files are written by the calling process, as before.
 
 The calling process is idle once its sweep has ended. If the worker has not said it is ready
-by then, the caller draws the note's sweep figures itself
-(:func:`calc.report.context.sweep_figures`: importing matplotlib and drawing the DAF spectrum,
-the histories and the range sweep) and sends them with the result, so the worker only lays
-them out; if the worker is already waiting, it is sent the result at once and draws them.
+by then, the caller draws figures of the note itself (:class:`calc.report.context.NoteFigures`:
+importing matplotlib, drawing the DAF spectrum, the histories and the range sweep, then, if the
+worker is still not ready, the train's axle diagram and spectrum) and sends them with the
+result; the worker, which looks for a job before each stage of its preparation, then skips what
+is left of it and only lays the figures out. A worker already waiting is sent the result at
+once and draws them.
 
 The result crosses the pipe pickled (~60 kB for the default example); the note is the same
 as one rendered in this process (``tests/test_report_worker.py``). Any failure of the worker
@@ -94,8 +96,8 @@ class NoteWorker:
         self._used = True
         figures = None
         try:
-            if not self._conn.poll():  # still preparing: draw the sweep's figures meanwhile
-                figures = _sweep_figures(result)
+            if not self._conn.poll():  # still preparing: draw figures here meanwhile
+                figures = _figures_here(result, self._conn)
             self._conn.send((result, pdf, html, figures))
             reply = self._conn.recv()
             if reply == _READY:
@@ -129,13 +131,21 @@ _READY = ("ready",)
 """What the worker sends when its preparation is done (before it waits for the result)."""
 
 
-def _sweep_figures(result: Any) -> Any:
-    """The note's sweep figures of ``result`` drawn in this process (None if that fails: the
-    worker then draws them, and reports any error as the note's own)."""
+def _figures_here(result: Any, conn: Any) -> Any:
+    """Figures of the note of ``result`` drawn in this process while the worker prepares: the
+    sweep's, then (if the worker is still not ready) the train's, which the worker then no
+    longer draws. None if drawing fails: the worker then draws them and reports any error as
+    the note's own."""
     try:
-        from calc.report.context import sweep_figures
+        from dataclasses import replace
 
-        return sweep_figures(result)
+        from calc.report.context import sweep_figures, train_figures
+
+        figs = sweep_figures(result)
+        if not conn.poll():
+            t = train_figures(result)
+            figs = replace(figs, axle_diagram=t.axle_diagram, train_spectrum=t.train_spectrum)
+        return figs
     except Exception:  # noqa: BLE001 - an optimisation only
         return None
 
@@ -146,7 +156,8 @@ def _serve(conn: Any, source: Any) -> None:
     try:
         from calc.report.prewarm import Prewarm
 
-        Prewarm(source).run_all()
+        # a job that arrives early comes with the figures the caller drew: stop preparing
+        Prewarm(source).run_all(until=conn.poll)
         try:
             conn.send(_READY)
             job = conn.recv()
