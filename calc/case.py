@@ -485,6 +485,24 @@ def _as_input(
     )
 
 
+def _check_environment(source: str) -> None:
+    """Refuse, before a run, an environment the solver's imports fail on: numpy's f2py (imported
+    through scipy when numba starts) reads ``SOURCE_DATE_EPOCH`` with ``int()``, so a value that
+    is not a whole number of seconds (an empty string, a date) would stop the sweep with a bare
+    "invalid literal for int()" (the note's own date ignores such a value)."""
+    import os
+
+    epoch = os.environ.get("SOURCE_DATE_EPOCH")
+    if epoch is not None and not epoch.strip().isdigit():
+        from calc.messages import shown
+
+        raise InputError(
+            f"{source}: environment variable SOURCE_DATE_EPOCH={shown(epoch)} is not a whole"
+            " number of seconds since 1970 (numpy, which the solver imports, fails on it): unset"
+            " it or set it to an integer"
+        )
+
+
 def build_case(
     inp: BridgeInput | dict[str, Any] | str | Path,
     *,
@@ -526,6 +544,8 @@ def build_case(
     # the lowest alpha the search range uses: every mass on the span (a lower bound of both)
     a_low = 1.0 / math.sqrt(1.0 + be * max(args.masses_on_span, args.span / args.spacing))
     est = estimate_work(model, args, vp, a_low, rng, modes, points, do_confirm)
+    if do_confirm or model.trains is not None or not args.uniform:  # the solver will run
+        _check_environment(source)
     case = Case(
         input=model,
         sha256=sha,

@@ -153,3 +153,24 @@ def test_others_running_sees_threads():
     finally:
         stop.set()
         t.join()
+
+
+@pytest.mark.parametrize("value", ["", "2024-05-01"])
+def test_malformed_source_date_epoch_is_one_line_before_the_run(run_cli, tmp_path, value):
+    """numpy's f2py int()s SOURCE_DATE_EPOCH when the solver's imports load it: a value that is
+    not an integer is refused up front, naming the variable (it used to read "the numerical
+    confirmation cannot run: invalid literal for int() with base 10: ''")."""
+    from calc.case import build_case
+    from calc.inputs import InputError
+
+    env_before = os.environ.get("SOURCE_DATE_EPOCH")
+    os.environ["SOURCE_DATE_EPOCH"] = value
+    try:
+        with pytest.raises(InputError, match="SOURCE_DATE_EPOCH"):
+            build_case(ROOT / "examples" / "default.yaml")
+        build_case(ROOT / "examples" / "default.yaml", confirm=False)  # no solver run: fine
+    finally:
+        if env_before is None:
+            del os.environ["SOURCE_DATE_EPOCH"]
+        else:
+            os.environ["SOURCE_DATE_EPOCH"] = env_before
