@@ -77,9 +77,9 @@ def test_sweep_figures_drawn_by_whoever_is_free(
     drawn_here = []
     real = worker_mod._figures_here
 
-    def counting(res, conn):
+    def counting(res, conn, claim=None):
         drawn_here.append(1)
-        return real(res, conn)
+        return real(res, conn, claim)
 
     monkeypatch.setattr(worker_mod, "_figures_here", counting)
     w = _start(repo / "examples" / "default.yaml")
@@ -91,6 +91,18 @@ def test_sweep_figures_drawn_by_whoever_is_free(
     pdf, html = w.render(confirmed, pdf=False, html=True)
     assert html == render_note(confirmed, pdf=False, html=True)[1]
     assert drawn_here == ([] if worker_ready else [1])
+
+
+def test_train_figures_go_to_whoever_claims_them_first():
+    import multiprocessing
+
+    from calc.report import worker as worker_mod
+
+    claim = multiprocessing.get_context("fork").Value("b", worker_mod._FREE)
+    assert worker_mod._take(claim, worker_mod._WORKER)
+    assert worker_mod._take(claim, worker_mod._WORKER)  # asking again: still its own
+    assert not worker_mod._take(claim, worker_mod._CALLER)
+    assert worker_mod._take(None, worker_mod._CALLER)  # no claim shared: draw
 
 
 def test_a_dead_worker_is_replaced_by_rendering_here(repo, result, fixed_date):

@@ -65,17 +65,28 @@ class Prewarm:
             self._stop.set()
         self._thread.join()
 
-    def run_all(self, until: Callable[[], bool] | None = None) -> None:
+    def run_all(
+        self,
+        until: Callable[[], bool] | None = None,
+        claim: Callable[[str], bool] | None = None,
+    ) -> None:
         """Run the stages in the calling thread (no thread; the note worker's process), before
-        each one asking ``until()`` (if given) and stopping when it is true."""
-        self._run(until)
+        each one asking ``until()`` (if given) and stopping when it is true, and skipping a
+        stage for which ``claim(name)`` (if given) is false (another process does it)."""
+        self._run(until, claim)
 
-    def _run(self, until: Callable[[], bool] | None = None) -> None:
+    def _run(
+        self,
+        until: Callable[[], bool] | None = None,
+        claim: Callable[[str], bool] | None = None,
+    ) -> None:
         try:
             stages = (self._imports, self._closed_form, self._train_figures)
             for name, stage in zip(self.STAGES, stages, strict=True):
                 if self._stop.is_set() or (until is not None and until()):
                     return
+                if claim is not None and not claim(name):
+                    continue
                 if stage() is not False:
                     self.done.append(name)
         except BaseException:  # noqa: BLE001 - an optimisation only: the note redoes every step

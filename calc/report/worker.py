@@ -13,8 +13,9 @@ by then, the caller draws figures of the note itself (:class:`calc.report.contex
 importing matplotlib, drawing the DAF spectrum, the histories and the range sweep, then, if the
 worker is still not ready, the train's axle diagram and spectrum) and sends them with the
 result; the worker, which looks for a job before each stage of its preparation, then skips what
-is left of it and only lays the figures out. A worker already waiting is sent the result at
-once and draws them.
+is left of it and only lays the figures out. The train figures go to whichever process asks
+first (a shared claim), so neither draws them twice nor waits for the other's. A worker
+already waiting is sent the result at once and draws them.
 
 The result crosses the pipe pickled (~60 kB for the default example); the note is the same
 as one rendered in this process (``tests/test_report_worker.py``). Any failure of the worker
@@ -50,9 +51,10 @@ __all__ = ["NoteWorker"]
 class NoteWorker:
     """A forked process that prepares and renders the note of one result (see module doc)."""
 
-    def __init__(self, process: Any, conn: Any) -> None:
+    def __init__(self, process: Any, conn: Any, claim: Any = None) -> None:
         self._process = process
         self._conn = conn
+        self._claim = claim
         self._used = False
 
     @classmethod
@@ -68,7 +70,10 @@ class NoteWorker:
 
         mp = multiprocessing.get_context("fork")
         here, there = mp.Pipe()
-        proc = mp.Process(target=_serve, args=(there, source), name="note-worker", daemon=True)
+        claim = mp.Value("b", _FREE)  # who draws the train figures (see _take)
+        proc = mp.Process(
+            target=_serve, args=(there, source, claim), name="note-worker", daemon=True
+        )
         # The worker is born with the default SIGTERM action and ignores SIGINT: stopping it
         # (close, or multiprocessing's exit handler) ends it silently, and Ctrl-C is handled
         # here; this process's own handlers are back as soon as the fork returns.
@@ -84,7 +89,7 @@ class NoteWorker:
             signal.signal(signal.SIGTERM, saved[0])
             signal.signal(signal.SIGINT, saved[1])
             there.close()
-        return cls(proc, here)
+        return cls(proc, here, claim)
 
     def render(self, result: Any, *, pdf: bool, html: bool) -> tuple[bytes | None, str | None]:
         """The note of ``result`` (as :func:`calc.report.render.render_note`), rendered by the
@@ -97,7 +102,7 @@ class NoteWorker:
         figures = None
         try:
             if not self._conn.poll():  # still preparing: draw figures here meanwhile
-                figures = _figures_here(result, self._conn)
+                figures = _figures_here(result, self._conn, self._claim)
             self._conn.send((result, pdf, html, figures))
             reply = self._conn.recv()
             if reply == _READY:
@@ -131,18 +136,32 @@ _READY = ("ready",)
 """What the worker sends when its preparation is done (before it waits for the result)."""
 
 
-def _figures_here(result: Any, conn: Any) -> Any:
+_FREE, _WORKER, _CALLER = 0, 1, 2
+"""States of the claim on the train figures, shared by the caller and its worker."""
+
+
+def _take(claim: Any, who: int) -> bool:
+    """True if ``who`` may draw the train figures: the first to ask gets them (no claim: yes)."""
+    if claim is None:
+        return True
+    with claim.get_lock():
+        if claim.value == _FREE:
+            claim.value = who
+        return bool(claim.value == who)
+
+
+def _figures_here(result: Any, conn: Any, claim: Any = None) -> Any:
     """Figures of the note of ``result`` drawn in this process while the worker prepares: the
-    sweep's, then (if the worker is still not ready) the train's, which the worker then no
-    longer draws. None if drawing fails: the worker then draws them and reports any error as
-    the note's own."""
+    sweep's, then the train's if the worker is still not ready and has not begun them (then it
+    no longer draws them). None if drawing fails: the worker then draws them and reports any
+    error as the note's own."""
     try:
         from dataclasses import replace
 
         from calc.report.context import sweep_figures, train_figures
 
         figs = sweep_figures(result)
-        if not conn.poll():
+        if not conn.poll() and _take(claim, _CALLER):
             t = train_figures(result)
             figs = replace(figs, axle_diagram=t.axle_diagram, train_spectrum=t.train_spectrum)
         return figs
@@ -150,14 +169,17 @@ def _figures_here(result: Any, conn: Any) -> Any:
         return None
 
 
-def _serve(conn: Any, source: Any) -> None:
+def _serve(conn: Any, source: Any, claim: Any = None) -> None:
     """The worker: prepare the note of ``source``, say so, then render the result it is sent
     (with the sweep figures the caller drew, if it sends them)."""
     try:
         from calc.report.prewarm import Prewarm
 
         # a job that arrives early comes with the figures the caller drew: stop preparing
-        Prewarm(source).run_all(until=conn.poll)
+        Prewarm(source).run_all(
+            until=conn.poll,
+            claim=lambda stage: stage != "train figures" or _take(claim, _WORKER),
+        )
         try:
             conn.send(_READY)
             job = conn.recv()
