@@ -75,16 +75,24 @@ def test_no_figure_label_uses_mathtext(confirmed, monkeypatch):
         figures_train._train_spectrum_svg.cache_clear()
 
 
-def test_note_tables_have_fixed_columns_that_fit_the_page(confirmed):
-    """Every table of the note but the dynamic-check ones has a colgroup of widths summing to
-    100 % with one col per column, and no laid-out table is wider than the text block (with
-    the automatic layout the wavelength table was 714 px wide in a 657 px block)."""
+@pytest.fixture(scope="module")
+def en_check():
+    return check_bridge(ROOT / "examples" / "en1991_hslm_a_40m.yaml")
+
+
+@pytest.mark.parametrize("which", ["confirmed", "en_check"])
+def test_note_tables_have_fixed_columns_that_fit_the_page(which, request):
+    """Every table of the note (the default example's, and the EN 1991-2 check over HSLM-A with
+    its dynamic section) has a colgroup of widths summing to 100 % with one col per column, and
+    no laid-out table is wider than the text block (with the automatic layout the wavelength
+    table was 714 px wide in a 657 px block, the EN design table 661 px)."""
     import re
 
     import weasyprint
     from weasyprint.formatting_structure import boxes
 
-    html, _ = render_mod.render_note_html(confirmed, pdf=True, html=False)
+    res = request.getfixturevalue(which)
+    html, _ = render_mod.render_note_html(res, pdf=True, html=False)
     for m in re.finditer(
         r'<table class="fixed[^"]*"><colgroup>(.*?)</colgroup>(.*?)</table>', html, re.S
     ):
