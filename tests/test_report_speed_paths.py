@@ -80,12 +80,19 @@ def en_check():
     return check_bridge(ROOT / "examples" / "en1991_hslm_a_40m.yaml")
 
 
-@pytest.mark.parametrize("which", ["confirmed", "en_check"])
+@pytest.fixture(scope="module")
+def axle_list():
+    return check_bridge(ROOT / "examples" / "axle_list_20m.yaml")
+
+
+@pytest.mark.parametrize("which", ["confirmed", "en_check", "axle_list"])
 def test_note_tables_have_fixed_columns_that_fit_the_page(which, request):
-    """Every table of the note (the default example's, and the EN 1991-2 check over HSLM-A with
-    its dynamic section) has a colgroup of widths summing to 100 % with one col per column, and
+    """Every table of the note (the default example's, an axle list's, and the EN 1991-2 check
+    over HSLM-A with its dynamic section) has a colgroup of widths summing to 100 % with one col
+    per column, and
     no laid-out table is wider than the text block (with the automatic layout the wavelength
-    table was 714 px wide in a 657 px block, the EN design table 661 px)."""
+    table was 714 px wide in a 657 px block, the EN design table 661 px), nor any text wider
+    than its cell (a warning code of 11 % ran 25 px into the next column)."""
     import re
 
     import weasyprint
@@ -106,13 +113,20 @@ def test_note_tables_have_fixed_columns_that_fit_the_page(which, request):
     ).render()
     found = 0
 
-    def walk(box, limit):
+    def walk(box, limit, cell=None):
         nonlocal found
         if isinstance(box, boxes.TableBox):
             found += 1
             assert box.width <= limit + 0.5
+        if isinstance(box, boxes.TableCellBox):
+            cell = box
+        if cell is not None and isinstance(box, boxes.TextBox):  # no text runs out of its cell
+            assert box.position_x >= cell.position_x - 0.5, box.text
+            assert box.position_x + box.width <= cell.position_x + cell.border_width() + 0.5, (
+                box.text
+            )
         for child in getattr(box, "children", None) or []:
-            walk(child, limit)
+            walk(child, limit, cell)
 
     for page in doc.pages:
         body = page._page_box.children[0]
