@@ -93,6 +93,21 @@ def test_sweep_figures_drawn_by_whoever_is_free(
     assert drawn_here == ([] if worker_ready else [1])
 
 
+def test_without_shared_memory_the_worker_runs_unclaimed(repo, confirmed, fixed_date, monkeypatch):
+    """No shared memory for the claim (a restricted machine): the worker still starts, both
+    processes may draw the train figures, and the note is the note rendered here."""
+    import multiprocessing.context as mpc
+
+    def refuse(self, *args, **kwargs):
+        raise OSError("no shared memory")
+
+    monkeypatch.setattr(mpc.BaseContext, "Value", refuse)
+    w = _start(repo / "examples" / "default.yaml")
+    assert w._claim is None
+    pdf, html = w.render(confirmed, pdf=False, html=True)
+    assert html == render_note(confirmed, pdf=False, html=True)[1]
+
+
 def test_train_figures_go_to_whoever_claims_them_first():
     import multiprocessing
 

@@ -70,7 +70,10 @@ class NoteWorker:
 
         mp = multiprocessing.get_context("fork")
         here, there = mp.Pipe()
-        claim = mp.Value("b", _FREE)  # who draws the train figures (see _take)
+        try:  # who draws the train figures (see _take); without it the worker draws them
+            claim = mp.Value("b", _FREE)
+        except (OSError, ValueError):  # no shared memory here
+            claim = None
         proc = mp.Process(
             target=_serve, args=(there, source, claim), name="note-worker", daemon=True
         )
