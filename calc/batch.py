@@ -440,7 +440,8 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _fail(msg: str, code: int = EXIT_USAGE) -> int:
-    print(f"bridge-check batch: {msg}", file=sys.stderr)
+    if sys.stderr is not None:  # None: started with stderr closed; nobody to tell
+        print(f"bridge-check batch: {msg}", file=sys.stderr)
     return code
 
 
@@ -452,6 +453,14 @@ def _validate_scheduler(addr: str) -> str | None:
     except ImportError:
         return "--scheduler needs dask.distributed: pip install 'bridge-check[dask]'"
     return None
+
+
+def _isatty(stream: Any) -> bool:
+    """True for a terminal; False for anything else, a closed stream (None) included."""
+    try:
+        return bool(stream is not None and stream.isatty())
+    except (AttributeError, ValueError, OSError):
+        return False
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -511,7 +520,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             scheduler=args.scheduler,
             threads=args.solver_threads,
             resume=args.resume,
-            progress=not args.quiet and (args.progress or sys.stderr.isatty()),
+            progress=not args.quiet
+            and sys.stderr is not None
+            and (args.progress or _isatty(sys.stderr)),
             t0=t0,
         )
     except OSError as exc:

@@ -60,7 +60,13 @@ def _exit_help() -> str:
 
 
 def _emit(stream: Any, text: str) -> None:
-    """Write text to a stream whose encoding may not cover it (escapes instead of crashing)."""
+    """Write text to a stream whose encoding may not cover it (escapes instead of crashing).
+    A stream that is None (the process was started with it closed) raises OSError (EBADF), as
+    writing to a closed descriptor does."""
+    if stream is None:
+        import errno
+
+        raise OSError(errno.EBADF, "closed")
     enc = getattr(stream, "encoding", None) or "utf-8"
     try:
         text.encode(enc)
@@ -630,7 +636,8 @@ def run() -> NoReturn:
     code = main()
     for stream in (sys.stdout, sys.stderr):
         try:
-            stream.flush()
+            if stream is not None:  # None: the process was started with it closed
+                stream.flush()
         except (OSError, ValueError):  # a closed or broken pipe: nothing more can be said
             pass
     if not _others_running():

@@ -423,3 +423,38 @@ def test_import_calc_is_light(repo):
     )
     assert r.returncode == 0, r.stderr
     assert r.stdout.strip() == "[]"
+
+
+def _closed_fd_run(fd: int, args: list[str], cwd) -> subprocess.CompletedProcess:
+    """``python -m calc.cli ARGS`` started with descriptor ``fd`` closed (sys.stdout or
+    sys.stderr is then None in the child)."""
+    env = dict(os.environ)
+    env["PYTHONPATH"] = str(Path(__file__).resolve().parents[1])
+    return subprocess.run(
+        [sys.executable, "-m", "calc.cli", *args],
+        cwd=cwd,
+        env=env,
+        stdout=subprocess.PIPE if fd != 1 else None,
+        stderr=subprocess.PIPE if fd != 2 else None,
+        preexec_fn=lambda: os.close(fd),
+        timeout=120,
+        text=True,
+    )
+
+
+def test_closed_stdout_is_one_line_and_no_note(tmp_path, repo):
+    out = _closed_fd_run(
+        1, [str(repo / "examples" / "default.yaml"), "--no-confirm", "-o", "n.pdf"], tmp_path
+    )
+    assert out.returncode == 3
+    assert out.stderr.strip() == "bridge-check: cannot write to stdout: closed"
+    assert not (tmp_path / "n.pdf").exists()
+
+
+def test_closed_stderr_still_writes_the_note(tmp_path, repo):
+    """Before: the 'wrote ...' line to a None stderr raised, and the run ended with exit 1."""
+    out = _closed_fd_run(
+        2, [str(repo / "examples" / "default.yaml"), "--no-confirm", "-o", "n.pdf"], tmp_path
+    )
+    assert out.returncode == 0
+    assert (tmp_path / "n.pdf").read_bytes().startswith(b"%PDF-")
