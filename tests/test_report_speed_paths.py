@@ -85,7 +85,12 @@ def axle_list():
     return check_bridge(ROOT / "examples" / "axle_list_20m.yaml")
 
 
-@pytest.mark.parametrize("which", ["confirmed", "en_check", "axle_list"])
+@pytest.fixture(scope="module")
+def axle_file():
+    return check_bridge(ROOT / "examples" / "axle_file_25m.yaml")
+
+
+@pytest.mark.parametrize("which", ["confirmed", "en_check", "axle_list", "axle_file"])
 def test_note_tables_have_fixed_columns_that_fit_the_page(which, request):
     """Every table of the note (the default example's, an axle list's, and the EN 1991-2 check
     over HSLM-A with its dynamic section) has a colgroup of widths summing to 100 % with one col
