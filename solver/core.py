@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import math
 import os
+import threading
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
 from typing import NamedTuple
@@ -666,12 +667,24 @@ def simulate(
 #: (1.24-1.26 s).  The cut does not depend on the thread count.
 _BATCH_SPREAD = 1.5
 _BATCH_MAX = 128
+#: Fixed work of one batch step (modal matrices at the stage positions), in speed-steps: about
+#: 2 us against 60-70 ns per speed and step (benchmarks/bench_trains.py); for ordering only.
+_BATCH_FIXED = 30
 #: Lock-step batches only below this many modes (their per-speed cost grows as n^2).
 _BATCH_MODES = 10
 
 
 def _batches(s, flat):
-    """Index arrays of the lock-step batches of ``flat`` (independent of the thread count)."""
+    """Index arrays of the lock-step batches of ``flat`` (independent of the thread count),
+    largest estimated work first.
+
+    Sorted speeds are cut where the speed exceeds _BATCH_SPREAD x the batch's slowest or the
+    batch reaches ``cap`` speeds.  (Splitting a group into nearly equal batches instead of full
+    ones and a remainder costs more: each batch step's fixed work is then shared by fewer
+    speeds; measured +17-23 % CPU on the bench_trains workload.)  The work of a batch is
+    estimated as its steps (passage / distance step of its slowest speed) x (_BATCH_FIXED + its
+    size), in units of one speed-step.
+    """
     order = np.argsort(flat, kind="stable")
     cap = min(_BATCH_MAX, max(8, -(-order.size // 4)))
     out = []
@@ -684,7 +697,13 @@ def _batches(s, flat):
         ):
             out.append(order[start:j])
             start = j
-    return out
+    span = s.length + s.span
+
+    def work(idx):
+        v = float(flat[idx[0]])  # the slowest of the batch (sorted)
+        return span / s.ds_batch(v) * (_BATCH_FIXED + idx.size)
+
+    return sorted(out, key=work, reverse=True)
 
 
 def _run_speeds(s, flat, workers=None):
@@ -693,7 +712,9 @@ def _run_speeds(s, flat, workers=None):
     Moving masses (n_modes <= _BATCH_MODES, two or more speeds): lock-step batches
     (_kernel.run_mass_batch: mode shapes and modal matrices shared per RK4 stage position, step in
     distance ds = min over the batch of v h_target(v)).  Otherwise one GIL-free kernel call per
-    speed.  Work items are spread over the threads interleaved; a lone item runs in this thread.
+    speed.  The threads take the work items one at a time, in the order given (batches largest
+    first), so they finish together; a lone item runs in this thread.  Every item is computed
+    alone, so the results do not depend on which thread takes it.
     """
     nv = flat.size
     wmax = np.empty(nv)
@@ -720,9 +741,15 @@ def _run_speeds(s, flat, workers=None):
             wmax[i], amax[i], cmin[i] = _one(s, v, s.h_sweep(v))
 
     nth = _workers(workers, len(items))
+    taken = iter(range(len(items)))
+    lock = threading.Lock()
 
     def part(j):
-        for m in range(j, len(items), nth):
+        while True:
+            with lock:
+                m = next(taken, None)
+            if m is None:
+                return
             do(items[m])
 
     _parallel(part, len(items), nth)

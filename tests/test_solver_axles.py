@@ -260,3 +260,39 @@ def test_lock_step_mass_batches_match_single_passages(zeta):
         assert s.daf[i] == pytest.approx(r.daf, rel=2e-5)
         assert s.acc_max[i] == pytest.approx(r.acc_max, rel=2e-3)
         assert s.contact_min[i] == pytest.approx(r.contact_min, rel=2e-2)
+
+
+def test_batches_cover_every_speed_once_largest_work_first():
+    """The lock-step batches hold each speed once, span at most _BATCH_SPREAD, hold at most
+    cap speeds, and come largest estimated work first (the threads take them in that order)."""
+    from solver import core
+
+    x, P = hslm_a(1)
+    s = core._setup(
+        BEAM["EI"],
+        BEAM["rhoA"],
+        BEAM["span"],
+        None,
+        None,
+        None,
+        x,
+        P / G,
+        "mass",
+        3,
+        0.0,
+        24,
+        None,
+        0.0,
+        G,
+    )
+    flat = np.arange(144, 421) / 3.6
+    items = core._batches(s, flat)
+    assert np.array_equal(np.sort(np.concatenate(items)), np.arange(flat.size))
+    cap = min(core._BATCH_MAX, max(8, -(-flat.size // 4)))
+    span = s.length + s.span
+    work = []
+    for idx in items:
+        v = flat[idx]
+        assert idx.size <= cap and v.max() <= core._BATCH_SPREAD * v.min() * (1 + 1e-12)
+        work.append(span / s.ds_batch(float(v.min())) * (core._BATCH_FIXED + idx.size))
+    assert work == sorted(work, reverse=True) and len(items) >= 4
