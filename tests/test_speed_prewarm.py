@@ -90,3 +90,18 @@ def test_cli_bad_input_with_note_asked(run_cli, tmp_path):
     assert "Traceback" not in r.stderr
     assert not (tmp_path / "n.pdf").exists()
     assert list(tmp_path.iterdir()) == [bad]
+
+
+def test_prewarm_of_an_axle_list_runs_every_stage_and_draws_the_notes_k_figure(repo):
+    """The prewarm drew the k figure with the train's spacing, which an axle list lacks: the
+    stage raised, was swallowed, and the train figures were never drawn. It now draws the
+    figure the note uses (served from the cache when the note is built)."""
+    from calc.report import context
+
+    src = repo / "examples" / "axle_list_20m.yaml"
+    warm = Prewarm(src)
+    warm.run_all()
+    assert warm.done == list(Prewarm.STAGES)
+    misses = plots._train_position_svg.cache_info().misses
+    context.k_figure_svg(check_bridge(src, confirm=False))
+    assert plots._train_position_svg.cache_info().misses == misses

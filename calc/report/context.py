@@ -319,6 +319,18 @@ def train_figures(res: CheckResult) -> NoteFigures:
     return NoteFigures(axle_diagram=_axle_diagram_svg(res), train_spectrum=_train_spectrum_svg(res))
 
 
+def k_figure_svg(res: CheckResult) -> str:
+    """The static train position that gives k (the figure of the k step)."""
+    b, t = res.input.bridge, res.input.train
+    if t.spacing is not None:
+        lm = t.spacing
+    elif len(res.k_positions) >= 2:  # the figure dimensions the gap of its first two axles
+        lm = abs(res.k_positions[0] - res.k_positions[1])
+    else:
+        lm = res.wavelength_1 or b.span
+    return plots.train_position_svg(b.span, list(res.k_positions), lm)
+
+
 def _complete(res: CheckResult, figs: NoteFigures | None) -> NoteFigures:
     """``figs`` with every None field drawn here."""
     figs = figs or NoteFigures()
@@ -612,13 +624,7 @@ def build_context(res: CheckResult, figures: NoteFigures | None = None) -> dict[
     figs = _complete(res, figures)
     b, t = res.input.bridge, res.input.train
     steps = [_step(ws) for ws in res.working]
-    if t.spacing is not None:
-        lm = t.spacing
-    elif len(res.k_positions) >= 2:  # the figure dimensions the gap of its first two axles
-        lm = abs(res.k_positions[0] - res.k_positions[1])
-    else:
-        lm = res.wavelength_1 or b.span
-    k_fig = svg_data_uri(plots.train_position_svg(b.span, list(res.k_positions), lm))
+    k_fig = svg_data_uri(k_figure_svg(res))
     steps = [Step(**{**s.__dict__, "figure": k_fig}) if s.symbol == "k" else s for s in steps]
     conf = _confirmation(res, figs)
     primary = next((h for h in res.harmonics if h.j == 1), None)

@@ -105,7 +105,7 @@ class Prewarm:
 
     def _closed_form(self) -> bool:
         from calc.api import check_bridge
-        from calc.report import context, plots
+        from calc.report import context
 
         res = check_bridge(self._source, confirm=False)
         self._closed = res
@@ -115,8 +115,7 @@ class Prewarm:
                 return False  # stopped part-way: not recorded as done
             steps.append(context._step(ws))
         context.formula_font(steps)
-        b, t = res.input.bridge, res.input.train
-        plots.train_position_svg(b.span, list(res.k_positions), t.spacing)
+        context.k_figure_svg(res)
         return True
 
     def _train_figures(self) -> bool:
