@@ -437,7 +437,7 @@ def test_failed_render_keeps_previous_note(quick_result, tmp_path, monkeypatch):
     pdf = tmp_path / "note.pdf"
     pdf.write_bytes(b"%PDF-previous note")
 
-    def boom(html):
+    def boom(html, **_):
         raise RuntimeError("rendering failed")
 
     monkeypatch.setattr(render_mod, "render_pdf", boom)

@@ -129,7 +129,7 @@ def test_a_dead_worker_is_replaced_by_rendering_here(repo, result, fixed_date):
 
 
 def test_a_note_error_in_the_worker_is_raised_here(repo, result, monkeypatch):
-    def broken(html):
+    def broken(html, **_):
         raise NoteError("the note refers to a resource it may not load: x")
 
     monkeypatch.setattr(render_mod, "render_pdf", broken)  # before the fork: the worker has it

@@ -1,6 +1,6 @@
-"""tests/test_report_worker.py in a process of its own.
+"""tests/test_report_worker.py and tests/test_report_pdfparts.py in a process of their own.
 
-Its forking tests skip when another thread runs in the pytest process (the worker never forks
+Their forking tests skip when another thread runs in the pytest process (the worker never forks
 then), which is the case late in a full run; here they run in a fresh interpreter, so the full
 suite exercises the forked worker too.
 """
@@ -30,6 +30,7 @@ def test_worker_tests_pass_in_a_fresh_process():
             "no:cacheprovider",
             "-rs",
             str(ROOT / "tests" / "test_report_worker.py"),
+            str(ROOT / "tests" / "test_report_pdfparts.py"),
         ],
         cwd=ROOT,
         env=env,

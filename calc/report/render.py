@@ -40,6 +40,7 @@ __all__ = [
 ]
 
 NOTE_TEMPLATE = "note.html.j2"
+FRAME_TEMPLATE = "note_frame.html.j2"
 
 
 def templates_dir() -> Path:
@@ -101,7 +102,8 @@ def _render_context(ctx: dict[str, Any], *, for_pdf: bool) -> str:
         from calc.report.context import formula_font
 
         font = formula_font(ctx["steps"])
-    return _environment().get_template(NOTE_TEMPLATE).render(**ctx, formula_font=font)
+    template = _environment().get_template(NOTE_TEMPLATE)
+    return template.render(**ctx, formula_font=font, pdf_parts=for_pdf)
 
 
 @functools.cache
@@ -157,30 +159,76 @@ def _can_subset_fonts() -> bool:
         return False
 
 
-def render_pdf(html: str) -> bytes:
+def render_pdf(html: str, *, fork: bool = False) -> bytes:
     """The PDF bytes of a note rendered by :func:`render_html`.
+
+    fork: lay the note's parts out in parallel, in child processes of this one
+    (:mod:`calc.report.pdfparts`; the CLI's note worker does); the same note, and the same as
+    without ``fork`` wherever this process cannot fork safely (threads, no fork, no pypdf).
 
     Fonts are subset when HarfBuzz-Subset is available; otherwise they are embedded whole
     (WeasyPrint's fontTools fallback is deprecated and warns), so the PDF is larger but the
     rendering is warning-free on every machine.
     """
-    import weasyprint
-    from weasyprint.text.fonts import FontConfiguration
+    from calc.report.pdfparts import render_parts
+
+    return render_parts(html, _lay_out, _frame_pdf, fork=fork)
+
+
+def _frame_pdf(n_pages: int) -> bytes:
+    """The page-number frame of a note of ``n_pages`` pages laid out in parts."""
+    return _pdf_of(_environment().get_template(FRAME_TEMPLATE).render(n_pages=n_pages))
+
+
+def _pdf_of(html: str) -> bytes:
+    """The PDF of one HTML document (see :func:`render_pdf`)."""
+    return _lay_out(html).pdf()
+
+
+class _LaidOut:
+    """One HTML document laid out by WeasyPrint: its page count, then its PDF (once)."""
+
+    def __init__(self, html: str) -> None:
+        import weasyprint
+        from weasyprint.text.fonts import FontConfiguration
+
+        self._options = {"full_fonts": not _can_subset_fonts()}
+        self._fonts = FontConfiguration()
+        try:
+            with _fetch_errors(), _frozen_heap():
+                page = weasyprint.HTML(string=html, base_url=None, url_fetcher=DataOnlyFetcher())
+                self._doc = page.render(font_config=self._fonts, **self._options)
+        except BaseException:
+            _remove_font_folder(self._fonts)
+            raise
+        self.n_pages = len(self._doc.pages)
+
+    def pdf(self) -> bytes:
+        """The PDF bytes; removes the document's font folder."""
+        try:
+            with _fetch_errors(), _frozen_heap():
+                pdf = self._doc.write_pdf(**self._options)
+        finally:
+            _remove_font_folder(self._fonts)
+        if not pdf or not pdf.startswith(b"%PDF-"):
+            raise NoteError("WeasyPrint produced no PDF")
+        return pdf
+
+
+def _lay_out(html: str) -> _LaidOut:
+    return _LaidOut(html)
+
+
+@contextlib.contextmanager
+def _fetch_errors():
+    """WeasyPrint's refused fetch (a BaseException) as a NoteError."""
     from weasyprint.urls import FatalURLFetchingError
 
-    fonts = FontConfiguration()
     try:
-        doc = weasyprint.HTML(string=html, base_url=None, url_fetcher=DataOnlyFetcher())
-        with _frozen_heap():
-            pdf = doc.write_pdf(font_config=fonts, full_fonts=not _can_subset_fonts())
-    except FatalURLFetchingError as exc:  # a BaseException in WeasyPrint: convert it
+        yield
+    except FatalURLFetchingError as exc:
         cause = exc.__cause__ or exc
         raise NoteError(f"the note refers to a resource it may not load: {cause}") from None
-    finally:
-        _remove_font_folder(fonts)
-    if not pdf or not pdf.startswith(b"%PDF-"):
-        raise NoteError("WeasyPrint produced no PDF")
-    return pdf
 
 
 def _remove_font_folder(fonts: Any) -> None:
@@ -238,12 +286,13 @@ def render_note_html(
 
 
 def render_note(
-    result: Any, *, pdf: bool, html: bool, figures: Any = None
+    result: Any, *, pdf: bool, html: bool, figures: Any = None, fork: bool = False
 ) -> tuple[bytes | None, str | None]:
     """The note of ``result`` as (PDF bytes or None, standalone HTML or None), in memory.
-    figures: its :class:`calc.report.context.NoteFigures` if already drawn (else drawn here)."""
+    figures: its :class:`calc.report.context.NoteFigures` if already drawn (else drawn here).
+    fork: as in :func:`render_pdf`."""
     for_pdf, standalone = render_note_html(result, pdf=pdf, html=html, figures=figures)
-    return (render_pdf(for_pdf) if for_pdf is not None else None), standalone
+    return (render_pdf(for_pdf, fork=fork) if for_pdf is not None else None), standalone
 
 
 def write_note(

@@ -194,7 +194,7 @@ def _serve(conn: Any, source: Any, claim: Any = None) -> None:
         try:
             reply: tuple[Any, ...] = (
                 "ok",
-                *render_note(result, pdf=pdf, html=html, figures=figures),
+                *render_note(result, pdf=pdf, html=html, figures=figures, fork=True),
             )
         except NoteError as exc:
             reply = ("note-error", str(exc))

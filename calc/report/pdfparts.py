@@ -1,0 +1,252 @@
+"""The PDF note laid out in two processes at once: parts, a folio frame, and their merge.
+
+WeasyPrint lays out a document in one thread, and for the default note that takes about half
+of the CLI's time while the other core waits. The note's PDF HTML (``render_html(...,
+for_pdf=True)``) is therefore one document that can also be cut into parts at marked places:
+each part then has a section that starts on a new page, so the parts paginate exactly as the
+whole does, and they can be laid out side by side (:func:`render_parts` with ``fork=True``, used
+by the CLI's note worker, :mod:`calc.report.worker`).
+
+Markers (HTML comments the template writes only into the PDF HTML):
+
+* :data:`CONTENT` after the running-string elements (title, revision, tool) at the top of the
+  body: every part begins with what precedes it, so every part sets the running strings of its
+  page headers;
+* :data:`PART` where a part begins (right before a heading that starts a new page);
+* :data:`FOLIO_BEGIN` / :data:`FOLIO_END` around the CSS of the page number ("page X of Y"),
+  which a part cannot know: the parts are laid out without it and a frame document
+  (``note_frame.html.j2``: the same page box, empty pages with the page number only) is laid
+  out for the total and drawn over them.
+
+The merge (pypdf) appends the parts' pages with their outline entries and named destinations,
+and draws frame page i over page i. Text, pages, outline and destinations are the same as from
+the whole document rendered at once (``tests/test_report_pdfparts.py``); the PDF is larger,
+since every part embeds its own font subsets.
+
+``render_parts(..., fork=False)`` (library calls, threads, no pypdf) renders the whole document
+in one piece instead: the same note.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import struct
+import threading
+from collections.abc import Callable, Sequence
+from typing import Protocol
+
+__all__ = [
+    "CONTENT",
+    "FOLIO_BEGIN",
+    "FOLIO_END",
+    "PART",
+    "LaidOut",
+    "can_fork",
+    "merge",
+    "render_parts",
+    "split",
+]
+
+CONTENT = "<!-- bridge-check:content -->"
+PART = "<!-- bridge-check:part -->"
+FOLIO_BEGIN = "<!-- bridge-check:folio -->"
+FOLIO_END = "<!-- /bridge-check:folio -->"
+
+
+def split(html: str) -> list[str]:
+    """The parts of a note's PDF HTML, each a document of its own (without the page number's
+    CSS), or ``[html]`` when it has no part markers. HTML5 closes the body of a cut part."""
+    start = html.find(CONTENT)
+    cuts = _positions(html, PART)
+    if start < 0 or not cuts:
+        return [html]
+    begin, end = html.find(FOLIO_BEGIN), html.find(FOLIO_END)
+    if 0 <= begin < end < start:  # drop the page number: the frame draws it
+        html = html[:begin] + html[end + len(FOLIO_END) :]
+        shift = end + len(FOLIO_END) - begin
+        start -= shift
+        cuts = [c - shift for c in cuts]
+    head = html[: start + len(CONTENT)]
+    bounds = [*cuts, len(html)]
+    parts = [html[: cuts[0]]]
+    parts += [head + html[a:b] for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
+    return parts
+
+
+def _positions(text: str, marker: str) -> list[int]:
+    out, at = [], text.find(marker)
+    while at >= 0:
+        out.append(at)
+        at = text.find(marker, at + len(marker))
+    return out
+
+
+def can_fork() -> bool:
+    """True when this process may fork a child for a part: a POSIX fork, pypdf for the merge,
+    and a single thread (forking a threaded process can copy a held lock)."""
+    if not hasattr(os, "fork") or threading.active_count() != 1:
+        return False
+    try:
+        import pypdf  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+class LaidOut(Protocol):
+    """A document laid out: its page count, then its PDF bytes (once)."""
+
+    n_pages: int
+
+    def pdf(self) -> bytes: ...
+
+
+def render_parts(
+    html: str,
+    lay_out: Callable[[str], LaidOut],
+    frame_of: Callable[[int], bytes],
+    *,
+    fork: bool = False,
+) -> bytes:
+    """The PDF of a note's PDF HTML.
+
+    lay_out: lays out one HTML document; frame_of(n): the PDF of the frame of n pages (only
+    the page numbers). fork: when the note has two parts and :func:`can_fork`, a child process
+    lays out the second part while this one lays out the first; this process sends the child
+    its page count as soon as it is laid out and its PDF when drawn, and the child, meanwhile
+    done with its own part and the frame, merges and sends back the note. If the child fails,
+    this process lays the whole document out itself, so errors read as from one process.
+    Without ``fork`` (or when it cannot fork, or for another number of parts) the whole
+    document is laid out at once.
+    """
+    parts = split(html)
+    if len(parts) != 2 or not fork or not can_fork():
+        return lay_out(html).pdf()
+    child = _start_child(parts[1], lay_out, frame_of)
+    if child is None:
+        return lay_out(html).pdf()
+    pid, to_child, from_child = child
+    merged = None
+    try:
+        first = lay_out(parts[0])
+        sent = _send(to_child, struct.pack("<Q", first.n_pages))
+        pdf = first.pdf()
+        if sent and _send(to_child, _framed(pdf)):
+            os.close(to_child)
+            to_child = -1
+            merged = _receive(from_child)
+    finally:
+        for fd in (to_child, from_child):
+            if fd >= 0:
+                os.close(fd)
+        _, status = os.waitpid(pid, 0)
+    if status != 0 or merged is None or not merged.startswith(b"%PDF-"):
+        return lay_out(html).pdf()
+    return merged
+
+
+def _start_child(
+    part: str, lay_out: Callable[[str], LaidOut], frame_of: Callable[[int], bytes]
+) -> tuple[int, int, int] | None:
+    """(pid, pipe to it, pipe from it) of a child that lays out ``part`` and merges, or None
+    if this process cannot fork now."""
+    try:
+        down_r, down_w = os.pipe()
+        up_r, up_w = os.pipe()
+    except OSError:
+        return None
+    try:
+        pid = os.fork()
+    except OSError:
+        for fd in (down_r, down_w, up_r, up_w):
+            os.close(fd)
+        return None
+    if pid == 0:  # the child; leaves by os._exit only (no cleanup of the parent's state)
+        status = 1
+        try:
+            os.close(down_w)
+            os.close(up_r)
+            laid = lay_out(part)
+            n_pages, pdf = laid.n_pages, laid.pdf()
+            import pypdf  # noqa: F401 - imported while the parent still lays out
+
+            (n_first,) = struct.unpack("<Q", _read_exact(down_r, 8))
+            frame = frame_of(n_first + n_pages)
+            first = _read_exact(down_r, struct.unpack("<Q", _read_exact(down_r, 8))[0])
+            if _send(up_w, _framed(merge([first, pdf], frame))):
+                status = 0
+        except BaseException:  # noqa: BLE001 - the parent lays the note out itself
+            pass
+        finally:
+            os._exit(status)
+    os.close(down_r)
+    os.close(up_w)
+    return pid, down_w, up_r
+
+
+def _framed(data: bytes) -> bytes:
+    return struct.pack("<Q", len(data)) + data
+
+
+def _send(fd: int, data: bytes) -> bool:
+    """Write all of ``data``; False if the other end is gone."""
+    view = memoryview(data)
+    try:
+        while view:
+            view = view[os.write(fd, view) :]
+    except OSError:
+        return False
+    return True
+
+
+def _read_exact(fd: int, n: int) -> bytes:
+    """``n`` bytes from ``fd``; EOFError if it ends before."""
+    chunks, left = [], n
+    while left:
+        chunk = os.read(fd, min(left, 1 << 20))
+        if not chunk:
+            raise EOFError(f"pipe closed {left} bytes short")
+        chunks.append(chunk)
+        left -= len(chunk)
+    return b"".join(chunks)
+
+
+def _receive(fd: int) -> bytes | None:
+    """A length-prefixed message, or None if the sender stopped short."""
+    try:
+        return _read_exact(fd, struct.unpack("<Q", _read_exact(fd, 8))[0])
+    except (EOFError, OSError):
+        return None
+
+
+def merge(pdfs: Sequence[bytes], frame: bytes) -> bytes:
+    """One PDF of the parts' pages in order, with the pages of ``frame`` (the page numbers of
+    their total, ``frame_of(n)`` of :func:`render_parts`) drawn over them.
+
+    Outline entries, named destinations and links come with their pages (pypdf's append); the
+    document information and language are the first part's."""
+    import pypdf
+    from pypdf.generic import NameObject
+
+    readers = [pypdf.PdfReader(io.BytesIO(pdf)) for pdf in pdfs]
+    writer = pypdf.PdfWriter()
+    for reader in readers:
+        writer.append(reader)
+    frame_pages = pypdf.PdfReader(io.BytesIO(frame)).pages
+    if len(frame_pages) != len(writer.pages):
+        raise RuntimeError(
+            f"the page-number frame has {len(frame_pages)} pages for {len(writer.pages)}"
+        )
+    for page, over in zip(writer.pages, frame_pages, strict=True):
+        page.merge_page(over)
+        page.compress_content_streams()
+    first = readers[0]
+    if first.metadata:
+        writer.add_metadata(dict(first.metadata))
+    lang = first.root_object.get("/Lang")
+    if lang is not None:
+        writer.root_object[NameObject("/Lang")] = lang.clone(writer)
+    out = io.BytesIO()
+    writer.write(out)
+    return out.getvalue()
