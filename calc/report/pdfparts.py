@@ -1,30 +1,35 @@
-"""The PDF note laid out in two processes at once: parts, a folio frame, and their merge.
+"""The PDF note laid out in two processes at once: parts, a page-number frame, and a merge.
 
-WeasyPrint lays out a document in one thread, and for the default note that takes about half
-of the CLI's time while the other core waits. The note's PDF HTML (``render_html(...,
-for_pdf=True)``) is therefore one document that can also be cut into parts at marked places:
-each part then has a section that starts on a new page, so the parts paginate exactly as the
-whole does, and they can be laid out side by side (:func:`render_parts` with ``fork=True``, used
-by the CLI's note worker, :mod:`calc.report.worker`).
+WeasyPrint lays a document out in one thread; for the default note that was about half of the
+CLI's time, with the other core idle. The note's PDF HTML (``render_html(..., for_pdf=True)``)
+is therefore one document that can also be cut in two at a marked place, where a section
+starts a new page in the whole document too: the parts paginate as the whole does, and
+:func:`render_parts` with ``fork=True`` (the CLI's note worker, :mod:`calc.report.worker`)
+lays them out side by side.
 
-Markers (HTML comments the template writes only into the PDF HTML):
+Markers (HTML comments that the template writes into the PDF HTML only):
 
 * :data:`CONTENT` after the running-string elements (title, revision, tool) at the top of the
-  body: every part begins with what precedes it, so every part sets the running strings of its
-  page headers;
-* :data:`PART` where a part begins (right before a heading that starts a new page);
-* :data:`FOLIO_BEGIN` / :data:`FOLIO_END` around the CSS of the page number ("page X of Y"),
-  which a part cannot know: the parts are laid out without it and a frame document
-  (``note_frame.html.j2``: the same page box, empty pages with the page number only) is laid
-  out for the total and drawn over them.
+  body: every part begins with what precedes it, so every part sets its page headers;
+* :data:`PART` where the second part begins (before ``<h2 class="new-page">``);
+* :data:`FOLIO_BEGIN` / :data:`FOLIO_END` around the CSS of the page number ("page i of n"),
+  which neither part can know: the parts are laid out without it, and a frame
+  (``note_frame.html.j2``: the same page box, empty pages with only the page number) is laid
+  out for the total and drawn over the pages.
 
-The merge (pypdf) appends the parts' pages with their outline entries and named destinations,
-and draws frame page i over page i. Text, pages, outline and destinations are the same as from
-the whole document rendered at once (``tests/test_report_pdfparts.py``); the PDF is larger,
-since every part embeds its own font subsets.
+Protocol: this process forks a child and lays out the first part; it sends the child that
+part's page count as soon as it is laid out and its PDF once drawn. The child lays out the
+second part and, meanwhile, draws the frame for the total and merges (:func:`merge`, with
+pypdf: pages in order with their outline entries, named destinations and links, the frame
+drawn over them, the first part's document information and language), then sends the note
+back. If the child fails anywhere, this process lays the whole document out itself, so errors
+read as from one process; an error in the first part is raised here, after the child is
+reaped. Text, pages, outline and destinations equal those of the whole document
+(``tests/test_report_pdfparts.py``); the file is larger (each part embeds its own font
+subsets: 192 kB against 144 kB for the default note).
 
-``render_parts(..., fork=False)`` (library calls, threads, no pypdf) renders the whole document
-in one piece instead: the same note.
+Without ``fork``, where this process cannot fork safely (threads, no ``os.fork``, no pypdf),
+or for HTML without markers, the whole document is laid out at once: the same note.
 """
 
 from __future__ import annotations

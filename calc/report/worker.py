@@ -5,8 +5,9 @@ kernels release the GIL; the numba cache load, the imports and the Python parts 
 hold it, so on two cores the thread and the sweep take turns. A forked process has its own
 interpreter: it imports Jinja2, matplotlib, ziamath and WeasyPrint, typesets the formulas and
 draws the closed-form figures (the same stages as the prewarm) on the other core, then waits
-for the result, renders the note (:func:`calc.report.render.render_note`) and sends back the
-PDF bytes and/or the HTML text. The files are written by the calling process, as before.
+for the result, renders the note (:func:`calc.report.render.render_note`; the PDF laid out
+in two parts side by side, :mod:`calc.report.pdfparts`) and sends back the PDF bytes and/or
+the HTML text. The files are written by the calling process, as before.
 
 The calling process is idle once its sweep has ended. If the worker has not said it is ready
 by then, the caller draws figures of the note itself (:class:`calc.report.context.NoteFigures`:
