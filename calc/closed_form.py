@@ -44,7 +44,8 @@ MASS_ON_SPAN_FORMULA = eq.Formula(
 
 WAVELENGTH_FORMULA = eq.Formula(
     symbol=r"\lambda_1",
-    expression=r"\text{longest strong peak of}\ \left|\sum_i P_i e^{i 2\pi x_i/\lambda}\right|",
+    # \Bigl| \Bigr|: ziamath stretches \left| \right| around a \sum to ~2000 px
+    expression=r"\text{longest strong peak of}\ \Bigl|\sum_i P_i e^{i 2\pi x_i/\lambda}\Bigr|",
     ref="EN 1991-2 Annex E (train signature); [YYH1997]",
 )
 """The dominant resonance wavelength of a train that is not the paper's."""

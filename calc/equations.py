@@ -266,7 +266,8 @@ def v_p_wavelength(f_1: float, wavelength: float, j: int = 1) -> float:
 
 @equation(
     r"\alpha_k",
-    r"\left(1 + \frac{\sum_{on} M_i}{\rho A\, l}\right)^{-1/2}",
+    # \Bigl( \Bigr): ziamath stretches \left( \right) around a \sum to ~2000 px
+    r"\Bigl(1 + \frac{\sum_{on} M_i}{\rho A\, l}\Bigr)^{-1/2}",
     "[AK2016] Eq. (25), generalised",
     r"\left(1 + \frac{${mass_on_span}}{${rhoA}\cdot ${span}}\right)^{-1/2}",
 )
