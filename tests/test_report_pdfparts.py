@@ -11,7 +11,10 @@ from __future__ import annotations
 
 import io
 import os
+import subprocess
+import sys
 import threading
+import time
 from pathlib import Path
 
 import pytest
@@ -205,3 +208,50 @@ def test_no_fork_with_threads_or_without_pypdf(pdf_html, monkeypatch):
     finally:
         ev.set()
         t.join()
+
+
+def _ended(pid: int) -> bool:
+    """True if ``pid`` is gone or a zombie (Linux /proc)."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().rsplit(")", 1)[1].split()[0] == "Z"
+    except FileNotFoundError:
+        return True
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="PR_SET_PDEATHSIG is Linux's")
+def test_the_child_ends_with_its_parent(tmp_path):
+    """A stopped note worker leaves no process laying out the second part."""
+    pidfile = tmp_path / "child.pid"
+    script = f"""
+import os, sys, time
+sys.path.insert(0, {str(ROOT)!r})
+from calc.report import pdfparts
+parent = os.getpid()
+class Laid:
+    n_pages = 1
+    def pdf(self):
+        return b"%PDF-"
+def lay_out(html):
+    if os.getpid() != parent:
+        with open({str(pidfile)!r}, "w") as f:
+            f.write(str(os.getpid()))
+    time.sleep(120)
+    return Laid()
+html = "<body>" + pdfparts.CONTENT + "<p>a</p>" + pdfparts.PART + "<p>b</p>"
+pdfparts.render_parts(html, lay_out, lambda n: b"", fork=True)
+"""
+    proc = subprocess.Popen([sys.executable, "-c", script])
+    try:
+        deadline = time.monotonic() + 60
+        while not (pidfile.exists() and pidfile.read_text()) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        child = int(pidfile.read_text())
+        assert not _ended(child)
+    finally:
+        proc.kill()
+        proc.wait()
+    deadline = time.monotonic() + 10
+    while not _ended(child) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert _ended(child)

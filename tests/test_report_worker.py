@@ -167,3 +167,19 @@ def test_bad_input_with_a_note_asked_prints_one_line(run_cli, tmp_path):
         r = run_cli([str(bad), "--no-confirm", "-o", "n.pdf"], cwd=tmp_path)
         assert r.returncode == 2
         assert len(r.stderr.strip().splitlines()) == 1 and "Traceback" not in r.stderr
+
+
+def test_an_interrupted_render_terminates_the_worker(repo, result):
+    """Ctrl-C or SIGTERM while the worker renders: it is stopped, not waited for."""
+    w = _start(repo / "examples" / "default.yaml")
+    real_send = w._conn.send
+
+    def send_then_interrupt(job):
+        real_send(job)
+        raise KeyboardInterrupt
+
+    w._conn.send = send_then_interrupt
+    with pytest.raises(KeyboardInterrupt):
+        w.render(result, pdf=True, html=False)
+    assert not w._process.is_alive()
+    assert w._process.exitcode == -signal.SIGTERM

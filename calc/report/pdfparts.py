@@ -161,6 +161,7 @@ def _start_child(
         up_r, up_w = os.pipe()
     except OSError:
         return None
+    parent = os.getpid()
     try:
         pid = os.fork()
     except OSError:
@@ -170,6 +171,7 @@ def _start_child(
     if pid == 0:  # the child; leaves by os._exit only (no cleanup of the parent's state)
         status = 1
         try:
+            _end_with(parent)
             os.close(down_w)
             os.close(up_r)
             laid = lay_out(part)
@@ -188,6 +190,25 @@ def _start_child(
     os.close(down_r)
     os.close(up_w)
     return pid, down_w, up_r
+
+
+def _end_with(parent: int) -> None:
+    """In the child: end silently when ``parent`` ends (a stopped CLI leaves no process laying
+    out a part): SIGTERM takes its default action, SIGINT is ignored (Ctrl-C is the CLI's),
+    and on Linux the kernel sends SIGTERM when the parent exits (PR_SET_PDEATHSIG). Elsewhere
+    the child ends when it next reads from the closed pipe."""
+    import signal
+
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        import ctypes
+
+        ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGTERM))  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError, TypeError):
+        return
+    if os.getppid() != parent:  # the parent ended before prctl took effect
+        os._exit(1)
 
 
 def _framed(data: bytes) -> bytes:

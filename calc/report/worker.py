@@ -104,6 +104,7 @@ class NoteWorker:
             return render_note(result, pdf=pdf, html=html)
         self._used = True
         figures = None
+        answered = False
         try:
             if not self._conn.poll():  # still preparing: draw figures here meanwhile
                 figures = _figures_here(result, self._conn, self._claim)
@@ -111,24 +112,26 @@ class NoteWorker:
             reply = self._conn.recv()
             if reply == _READY:
                 reply = self._conn.recv()
+            answered = True
         except (OSError, EOFError, ValueError):
             reply = None
-        finally:
-            self.close()
+        finally:  # interrupted (Ctrl-C, SIGTERM) before the answer: stop the worker now
+            self.close(stop=not answered)
         if isinstance(reply, tuple) and reply and reply[0] == "ok":
             return reply[1], reply[2]
         if isinstance(reply, tuple) and reply and reply[0] == "note-error":
             raise NoteError(reply[1])
         return render_note(result, pdf=pdf, html=html, figures=figures)
 
-    def close(self) -> None:
-        """Stop the worker: one that got no job is terminated (its preparation is of no use);
+    def close(self, *, stop: bool = False) -> None:
+        """Stop the worker: one that got no job, or whose job is abandoned (``stop``), is
+        terminated (with the child laying out the note's second part, which ends with it);
         one that answered exits by itself. Reaps the process."""
         try:
             self._conn.close()
         except OSError:
             pass
-        if not self._used and self._process.is_alive():
+        if (stop or not self._used) and self._process.is_alive():
             self._process.terminate()
         self._process.join(timeout=5.0)
         if self._process.is_alive():  # pragma: no cover - a worker stuck in rendering
