@@ -52,6 +52,30 @@ def test_handed_over_figures_are_the_ones_laid_out(confirmed):
     assert ctx["wavelengths"]["svg"] == uri
 
 
+def test_a_figure_handed_over_is_not_drawn_again(confirmed, monkeypatch):
+    """Only the missing figures are drawn: with the spectrum missing, the histories and the
+    range sweep that were handed over are not drawn a second time."""
+    from calc.report import plots
+
+    given = replace(sweep_figures(confirmed), spectrum=None)
+    drawn = []
+    real = plots.daf_spectrum_svg
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("a handed-over figure was drawn again")
+
+    def spectrum(*args, **kwargs):
+        drawn.append("spectrum")
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(plots, "histories_svg", refuse)
+    monkeypatch.setattr(plots, "range_sweep_svg", refuse)
+    monkeypatch.setattr(plots, "daf_spectrum_svg", spectrum)
+    ctx = build_context(confirmed, given)
+    assert drawn == ["spectrum"]
+    assert ctx["confirmation"]["spectrum_svg"]
+
+
 def test_no_figure_label_uses_mathtext(confirmed, monkeypatch):
     """Building matplotlib's mathtext parser costs ~0.2 s per process and every label set with
     it becomes several SVG text runs for WeasyPrint: the note's labels are plain Unicode."""

@@ -288,35 +288,68 @@ class NoteFigures:
     train_spectrum: str | None = None
 
 
-def sweep_figures(res: CheckResult) -> NoteFigures:
-    """The figures of ``res`` that depend on the sweep: spectrum, histories, range sweep."""
-    spectrum = hist = rs_svg = None
+def _spectrum_svg(res: CheckResult) -> str | None:
+    """The DAF spectrum of the confirmation (None without one)."""
     c = res.confirmation
-    if c is not None:
-        osc_curve = c.oscillator.daf_spectrum if c.oscillator is not None else None
-        spectrum = plots.daf_spectrum_svg(
-            c.spectrum.speeds,
-            c.spectrum.daf_force,
-            c.spectrum.daf_mass,
-            {"v_p": res.v_p, "v_res": res.v_res, "v_true": c.v_true},
-            daf_oscillator=osc_curve,
-        )
-        period_1 = 2.0 * math.pi / res.omega_1
-        hist = plots.histories_svg(
-            [(h.label, h.speed, h.t, h.w_n) for h in c.histories], period_1=period_1
-        )
+    if c is None:
+        return None
+    osc_curve = c.oscillator.daf_spectrum if c.oscillator is not None else None
+    return plots.daf_spectrum_svg(
+        c.spectrum.speeds,
+        c.spectrum.daf_force,
+        c.spectrum.daf_mass,
+        {"v_p": res.v_p, "v_res": res.v_res, "v_true": c.v_true},
+        daf_oscillator=osc_curve,
+    )
+
+
+def _histories_svg(res: CheckResult) -> str | None:
+    """The deflection histories of the confirmation (None without one)."""
+    c = res.confirmation
+    if c is None:
+        return None
+    period_1 = 2.0 * math.pi / res.omega_1
+    return plots.histories_svg(
+        [(h.label, h.speed, h.t, h.w_n) for h in c.histories], period_1=period_1
+    )
+
+
+def _range_sweep_svg(res: CheckResult) -> str | None:
+    """The sweep over the checked speed range (None without one)."""
     rs = res.range_sweep
-    if rs is not None:
-        peaks = [p.speed for p in rs.peaks]
-        rs_svg = plots.range_sweep_svg(
-            rs.speeds, rs.daf, rs.acc_max, rs.acc_limit, res.speed_range, peaks
-        )
-    return NoteFigures(spectrum=spectrum, histories=hist, range_sweep=rs_svg)
+    if rs is None:
+        return None
+    peaks = [p.speed for p in rs.peaks]
+    return plots.range_sweep_svg(
+        rs.speeds, rs.daf, rs.acc_max, rs.acc_limit, res.speed_range, peaks
+    )
 
 
-def train_figures(res: CheckResult) -> NoteFigures:
-    """The figures of the train of ``res`` (closed form only): axle diagram, train spectrum."""
-    return NoteFigures(axle_diagram=_axle_diagram_svg(res), train_spectrum=_train_spectrum_svg(res))
+_SWEEP_FIGURES = {
+    "spectrum": _spectrum_svg,
+    "histories": _histories_svg,
+    "range_sweep": _range_sweep_svg,
+}
+_TRAIN_FIGURES = {"axle_diagram": _axle_diagram_svg, "train_spectrum": _train_spectrum_svg}
+
+
+def _drawn(res: CheckResult, draw: dict[str, Any], figs: NoteFigures | None) -> NoteFigures:
+    """``figs`` (or none) with each figure of ``draw`` (field: function) that is None drawn."""
+    figs = figs or NoteFigures()
+    fill = {name: fn(res) for name, fn in draw.items() if getattr(figs, name) is None}
+    return replace(figs, **fill)
+
+
+def sweep_figures(res: CheckResult, figs: NoteFigures | None = None) -> NoteFigures:
+    """``figs`` with the figures of ``res`` that depend on the sweep drawn: spectrum,
+    histories, range sweep."""
+    return _drawn(res, _SWEEP_FIGURES, figs)
+
+
+def train_figures(res: CheckResult, figs: NoteFigures | None = None) -> NoteFigures:
+    """``figs`` with the figures of the train of ``res`` (closed form only) drawn: axle
+    diagram, train spectrum."""
+    return _drawn(res, _TRAIN_FIGURES, figs)
 
 
 def k_figure_svg(res: CheckResult) -> str:
@@ -332,23 +365,9 @@ def k_figure_svg(res: CheckResult) -> str:
 
 
 def _complete(res: CheckResult, figs: NoteFigures | None) -> NoteFigures:
-    """``figs`` with every None field drawn here."""
-    figs = figs or NoteFigures()
-    fill: dict[str, str | None] = {}
-    if figs.spectrum is None or figs.histories is None or figs.range_sweep is None:
-        drawn = sweep_figures(res)
-        fill.update(
-            {
-                k: getattr(drawn, k)
-                for k in ("spectrum", "histories", "range_sweep")
-                if getattr(figs, k) is None
-            }
-        )
-    if figs.axle_diagram is None:
-        fill["axle_diagram"] = _axle_diagram_svg(res)
-    if figs.train_spectrum is None:
-        fill["train_spectrum"] = _train_spectrum_svg(res)
-    return replace(figs, **fill) if fill else figs
+    """``figs`` with every None field drawn here (each figure alone: one that was handed over
+    is never drawn again)."""
+    return _drawn(res, {**_SWEEP_FIGURES, **_TRAIN_FIGURES}, figs)
 
 
 def _confirmation(res: CheckResult, figs: NoteFigures) -> dict[str, Any] | None:

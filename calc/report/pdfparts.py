@@ -125,8 +125,8 @@ def render_parts(
     Without ``fork`` (or when it cannot fork, or for another number of parts) the whole
     document is laid out at once.
     """
-    parts = split(html)
-    if len(parts) != 2 or not fork or not can_fork():
+    parts = split(html) if fork and can_fork() else [html]
+    if len(parts) != 2:
         return lay_out(html).pdf()
     child = _start_child(parts[1], lay_out, frame_of)
     if child is None:

@@ -163,14 +163,11 @@ def _figures_here(result: Any, conn: Any, claim: Any = None) -> Any:
     no longer draws them). None if drawing fails: the worker then draws them and reports any
     error as the note's own."""
     try:
-        from dataclasses import replace
-
         from calc.report.context import sweep_figures, train_figures
 
         figs = sweep_figures(result)
         if not conn.poll() and _take(claim, _CALLER):
-            t = train_figures(result)
-            figs = replace(figs, axle_diagram=t.axle_diagram, train_spectrum=t.train_spectrum)
+            figs = train_figures(result, figs)
         return figs
     except Exception:  # noqa: BLE001 - an optimisation only
         return None
